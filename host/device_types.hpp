@@ -1,0 +1,38 @@
+#pragma once
+// Host view of kernels/luxgrid_types.h: the one definition of each device struct, checked here
+// for size and layout so that a change on either side fails to compile instead of corrupting
+// buffers.
+#include <luxgrid/surfaces.hpp>
+
+#include <cstddef>
+
+#include "host/opencl.hpp"
+#include "luxgrid_types.h"
+
+namespace luxgrid::detail {
+
+static_assert(sizeof(lg_float4) == 16, "float4 must be 16 bytes");
+static_assert(sizeof(lg_face) == 96, "lg_face layout changed");
+static_assert(offsetof(lg_face, u_axis) == 16 && offsetof(lg_face, normal) == 48 && offsetof(lg_face, du) == 64 &&
+                  offsetof(lg_face, first_texel) == 80 && offsetof(lg_face, band_high_z) == 92,
+              "lg_face offsets changed");
+static_assert(sizeof(lg_luminaire) == 80 && offsetof(lg_luminaire, lid) == 64, "lg_luminaire layout changed");
+static_assert(sizeof(lg_lid) == 48 && offsetof(lg_lid, c_lut_scale) == 40, "lg_lid layout changed");
+static_assert(sizeof(lg_sensor) == 32, "lg_sensor layout changed");
+
+static_assert(LG_FACE_FLOOR == static_cast<int>(Face::floor) && LG_FACE_CEILING == static_cast<int>(Face::ceiling) &&
+                  LG_FACE_WALL_X0 == static_cast<int>(Face::wall_x0) && LG_FACE_WALL_X1 == static_cast<int>(Face::wall_x1) &&
+                  LG_FACE_WALL_Y0 == static_cast<int>(Face::wall_y0) && LG_FACE_WALL_Y1 == static_cast<int>(Face::wall_y1) &&
+                  LG_FACE_WORKPLANE == static_cast<int>(Face::workplane) && LG_FACE_COUNT == static_cast<int>(k_face_count),
+              "kernel face indices must equal luxgrid::Face");
+
+inline lg_float4 to_float4(double x, double y, double z, double w = 0.0) {
+  lg_float4 v;
+  v.s[0] = static_cast<float>(x);
+  v.s[1] = static_cast<float>(y);
+  v.s[2] = static_cast<float>(z);
+  v.s[3] = static_cast<float>(w);
+  return v;
+}
+
+}  // namespace luxgrid::detail

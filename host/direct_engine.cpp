@@ -1,0 +1,221 @@
+#include "host/direct_engine.hpp"
+
+#include <luxgrid/error.hpp>
+
+#include <algorithm>
+#include <chrono>
+
+#include "host/luminaire_frame.hpp"
+
+namespace luxgrid::detail {
+namespace {
+
+double event_ms(const cl::Event& e) {
+  const auto start = e.getProfilingInfo<CL_PROFILING_COMMAND_START>();
+  const auto end = e.getProfilingInfo<CL_PROFILING_COMMAND_END>();
+  return end > start ? static_cast<double>(end - start) * 1e-6 : 0.0;
+}
+
+std::size_t round_up(std::size_t n, std::size_t m) { return (n + m - 1) / m * m; }
+
+}  // namespace
+
+const std::vector<std::string>& direct_program_files() {
+  static const std::vector<std::string> files = {"kernels/luxgrid_types.h", "kernels/photometric.h",
+                                                 "kernels/direct.cl", "kernels/reduce.cl", "kernels/sensors.cl"};
+  return files;
+}
+
+std::string direct_program_options(bool luminaires_in_constant_memory) {
+  return std::string("-cl-std=CL1.2 -DLG_LUM_SPACE=") + (luminaires_in_constant_memory ? "__constant" : "__global");
+}
+
+std::vector<lg_face> make_face_table(const std::array<FaceGrid, k_face_count>& grids, double workplane_height,
+                                     double luminaire_plane_height) {
+  std::vector<lg_face> table;
+  cl_int first = 0;
+  for (const FaceGrid& g : grids) {
+    lg_face f{};
+    f.origin = to_float4(g.origin[0], g.origin[1], g.origin[2]);
+    f.u_axis = to_float4(g.u_axis[0], g.u_axis[1], g.u_axis[2]);
+    f.v_axis = to_float4(g.v_axis[0], g.v_axis[1], g.v_axis[2]);
+    f.normal = to_float4(g.normal[0], g.normal[1], g.normal[2]);
+    f.du = static_cast<cl_float>(g.du);
+    f.dv = static_cast<cl_float>(g.dv);
+    f.nu = g.nu;
+    f.nv = g.nv;
+    f.first_texel = first;
+    f.is_wall = is_wall(g.face) ? 1 : 0;
+    f.band_low_z = static_cast<cl_float>(workplane_height);
+    f.band_high_z = static_cast<cl_float>(luminaire_plane_height);
+    first += g.nu * g.nv;
+    table.push_back(f);
+  }
+  return table;
+}
+
+lg_luminaire make_device_luminaire(const LuminaireInstance& l) {
+  const Mat3 r = rotation_matrix(l.rotation_deg);
+  lg_luminaire d{};
+  d.position = to_float4(l.position[0], l.position[1], l.position[2], l.candela_scale);
+  // Rows of R^T are the columns of R.
+  d.to_local0 = to_float4(r[0][0], r[1][0], r[2][0]);
+  d.to_local1 = to_float4(r[0][1], r[1][1], r[2][1]);
+  d.to_local2 = to_float4(r[0][2], r[1][2], r[2][2]);
+  d.lid = l.lid;
+  return d;
+}
+
+DirectEngine::DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face_count>& grids,
+                           double workplane_height, double luminaire_plane_height,
+                           const std::vector<const Photometry*>& distributions, std::size_t luminaire_capacity)
+    : runtime_(&runtime), faces_(make_face_table(grids, workplane_height, luminaire_plane_height)) {
+  for (const auto& g : grids) texel_count_ += g.texel_count();
+  luminaire_capacity_ = std::max<std::size_t>(1, luminaire_capacity);
+  const std::string device = runtime.display_name();
+  try {
+    cl::Device& dev = runtime.device();
+    const auto max_w = static_cast<int>(std::min<std::size_t>(dev.getInfo<CL_DEVICE_IMAGE2D_MAX_WIDTH>(), 1 << 15));
+    const auto max_h = static_cast<int>(std::min<std::size_t>(dev.getInfo<CL_DEVICE_IMAGE2D_MAX_HEIGHT>(), 1 << 15));
+    if (!runtime.info().image_support) throw DeviceError(device + " has no image support, which the LID atlas needs");
+    atlas_ = build_lid_atlas(distributions, max_w, max_h);
+
+    // Luminaires go to constant memory when they fit beside the face and LID tables.
+    const std::size_t constant_bytes = dev.getInfo<CL_DEVICE_MAX_CONSTANT_BUFFER_SIZE>();
+    const std::size_t needed = luminaire_capacity_ * sizeof(lg_luminaire) + faces_.size() * sizeof(lg_face) +
+                               atlas_.lids.size() * sizeof(lg_lid);
+    luminaires_constant_ = needed + 1024 <= constant_bytes;
+    if (atlas_.lids.size() * sizeof(lg_lid) + faces_.size() * sizeof(lg_face) + 1024 > constant_bytes) {
+      throw InputError("the scene has " + std::to_string(atlas_.lids.size()) +
+                       " different photometry files, more than the device's constant memory holds");
+    }
+    program_ = runtime.build_program(direct_program_files(), direct_program_options(luminaires_constant_), &build_report_);
+    direct_kernel_ = cl::Kernel(program_, "lg_direct");
+    reduce_kernel_ = cl::Kernel(program_, "lg_reduce_partials");
+    sensor_kernel_ = cl::Kernel(program_, "lg_sensors");
+
+    // Work-group size: 256 on CPUs (PoCL's sweet spot, PLATFORM.md), 128 on GPUs; never above
+    // what the kernel allows; a power of two for the slice reduction.
+    const std::size_t kernel_max = direct_kernel_.getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(dev);
+    std::size_t wg = runtime.info().type == "cpu" ? 256 : 128;
+    while (wg > kernel_max && wg > 1) wg /= 2;
+    local_size_ = std::max<std::size_t>(wg, 1);
+    group_count_ = round_up(std::max<std::size_t>(texel_count_, 1), local_size_) / local_size_;
+
+    cl::Context& ctx = runtime.context();
+    faces_buf_ = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, faces_.size() * sizeof(lg_face), faces_.data());
+    lids_buf_ = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, atlas_.lids.size() * sizeof(lg_lid), atlas_.lids.data());
+    angles_buf_ = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, atlas_.angles.size() * sizeof(float), atlas_.angles.data());
+    luts_buf_ = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, atlas_.luts.size() * sizeof(cl_int), atlas_.luts.data());
+    atlas_image_ = cl::Image2D(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, cl::ImageFormat(CL_R, CL_FLOAT),
+                               static_cast<std::size_t>(atlas_.width), static_cast<std::size_t>(atlas_.height), 0,
+                               atlas_.texels.data());
+    luminaires_buf_ = cl::Buffer(ctx, CL_MEM_READ_ONLY, luminaire_capacity_ * sizeof(lg_luminaire));
+    direct_buf_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, std::max<std::size_t>(texel_count_, 1) * sizeof(float));
+    partial_buf_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, group_count_ * LG_FLUX_CHANNELS * sizeof(float));
+    channel_buf_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, LG_FLUX_CHANNELS * sizeof(float));
+
+    direct_kernel_.setArg(0, faces_buf_);
+    direct_kernel_.setArg(1, static_cast<cl_int>(faces_.size()));
+    direct_kernel_.setArg(2, luminaires_buf_);
+    direct_kernel_.setArg(3, static_cast<cl_int>(0));
+    direct_kernel_.setArg(4, lids_buf_);
+    direct_kernel_.setArg(5, atlas_image_);
+    direct_kernel_.setArg(6, angles_buf_);
+    direct_kernel_.setArg(7, luts_buf_);
+    direct_kernel_.setArg(8, static_cast<cl_int>(texel_count_));
+    direct_kernel_.setArg(9, direct_buf_);
+    direct_kernel_.setArg(10, partial_buf_);
+    direct_kernel_.setArg(11, cl::Local((LG_FLUX_CHANNELS * local_size_ + LG_FLUX_CHANNELS * 8) * sizeof(float)));
+    reduce_kernel_.setArg(0, partial_buf_);
+    reduce_kernel_.setArg(1, static_cast<cl_int>(group_count_));
+    reduce_kernel_.setArg(2, channel_buf_);
+  } catch (const cl::Error& e) {
+    rethrow_cl_error(e, device, "setting up the direct stage");
+  }
+}
+
+void DirectEngine::set_luminaires(const std::vector<LuminaireInstance>& luminaires) {
+  if (luminaires.size() > luminaire_capacity_) {
+    throw InputError("the engine was set up for " + std::to_string(luminaire_capacity_) + " luminaires, got " +
+                     std::to_string(luminaires.size()));
+  }
+  luminaires_.clear();
+  for (const auto& l : luminaires) {
+    if (l.lid < 0 || static_cast<std::size_t>(l.lid) >= atlas_.lids.size()) throw InputError("luminaire photometry index out of range");
+    luminaires_.push_back(make_device_luminaire(l));
+  }
+  luminaires_dirty_ = true;
+}
+
+void DirectEngine::set_sensors(const std::vector<Sensor>& sensors) {
+  sensors_.clear();
+  for (const auto& s : sensors) {
+    lg_sensor d{};
+    d.position = to_float4(s.position[0], s.position[1], s.position[2]);
+    d.normal = to_float4(s.normal[0], s.normal[1], s.normal[2]);
+    sensors_.push_back(d);
+  }
+  if (sensors_.empty()) return;
+  try {
+    cl::Context& ctx = runtime_->context();
+    sensors_buf_ = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sensors_.size() * sizeof(lg_sensor), sensors_.data());
+    sensor_lux_buf_ = cl::Buffer(ctx, CL_MEM_WRITE_ONLY, sensors_.size() * sizeof(float));
+  } catch (const cl::Error& e) {
+    rethrow_cl_error(e, runtime_->display_name(), "uploading sensors");
+  }
+}
+
+void DirectEngine::run(DirectRun& out, bool read_texels) {
+  cl::CommandQueue& q = runtime_->queue();
+  try {
+    const auto t0 = std::chrono::steady_clock::now();
+    cl::Event upload, direct, reduce, sensors, read_flux, read_texels_ev, read_sensors;
+    if (luminaires_dirty_ && !luminaires_.empty()) {
+      q.enqueueWriteBuffer(luminaires_buf_, CL_FALSE, 0, luminaires_.size() * sizeof(lg_luminaire), luminaires_.data(),
+                           nullptr, &upload);
+      luminaires_dirty_ = false;
+    }
+    direct_kernel_.setArg(3, static_cast<cl_int>(luminaires_.size()));
+    q.enqueueNDRangeKernel(direct_kernel_, cl::NullRange, cl::NDRange(group_count_ * local_size_),
+                           cl::NDRange(local_size_), nullptr, &direct);
+    q.enqueueNDRangeKernel(reduce_kernel_, cl::NullRange, cl::NDRange(LG_FLUX_CHANNELS), cl::NullRange, nullptr, &reduce);
+    if (!sensors_.empty()) {
+      sensor_kernel_.setArg(0, luminaires_buf_);
+      sensor_kernel_.setArg(1, static_cast<cl_int>(luminaires_.size()));
+      sensor_kernel_.setArg(2, lids_buf_);
+      sensor_kernel_.setArg(3, atlas_image_);
+      sensor_kernel_.setArg(4, angles_buf_);
+      sensor_kernel_.setArg(5, luts_buf_);
+      sensor_kernel_.setArg(6, sensors_buf_);
+      sensor_kernel_.setArg(7, static_cast<cl_int>(sensors_.size()));
+      sensor_kernel_.setArg(8, sensor_lux_buf_);
+      q.enqueueNDRangeKernel(sensor_kernel_, cl::NullRange, cl::NDRange(sensors_.size()), cl::NullRange, nullptr, &sensors);
+    }
+    std::array<float, LG_FLUX_CHANNELS> channels{};
+    q.enqueueReadBuffer(channel_buf_, CL_FALSE, 0, sizeof(channels), channels.data(), nullptr, &read_flux);
+    if (read_texels) {
+      out.direct_lux.resize(texel_count_);
+      q.enqueueReadBuffer(direct_buf_, CL_FALSE, 0, texel_count_ * sizeof(float), out.direct_lux.data(), nullptr, &read_texels_ev);
+    }
+    if (!sensors_.empty()) {
+      out.sensor_lux.resize(sensors_.size());
+      q.enqueueReadBuffer(sensor_lux_buf_, CL_FALSE, 0, sensors_.size() * sizeof(float), out.sensor_lux.data(), nullptr, &read_sensors);
+    } else {
+      out.sensor_lux.clear();
+    }
+    q.finish();
+    (void)t0;
+    for (std::size_t c = 0; c < LG_FLUX_CHANNELS; ++c) out.channel_flux_lm[c] = channels[c];
+    out.upload_ms = upload() ? event_ms(upload) : 0.0;
+    out.kernel_ms = event_ms(direct);
+    out.reduction_ms = event_ms(reduce);
+    out.sensors_ms = sensors() ? event_ms(sensors) : 0.0;
+    out.readback_ms = event_ms(read_flux) + (read_texels ? event_ms(read_texels_ev) : 0.0) +
+                      (sensors_.empty() ? 0.0 : event_ms(read_sensors));
+  } catch (const cl::Error& e) {
+    rethrow_cl_error(e, runtime_->display_name(), "running the direct stage");
+  }
+}
+
+}  // namespace luxgrid::detail

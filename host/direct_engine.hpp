@@ -1,0 +1,81 @@
+#pragma once
+// Device-side orchestration of the direct stage: texel grids, LID atlas and luminaires are
+// uploaded once; set_luminaires() rewrites only the luminaire buffer (80 bytes each), so moving
+// a luminaire costs one small write and one launch. Results: per-texel direct illuminance,
+// the 9 flux channels (7 faces + frieze + walls bands), sensor values, per-stage timings.
+#include <luxgrid/results.hpp>
+
+#include <array>
+#include <vector>
+
+#include "host/cl_runtime.hpp"
+#include "host/device_types.hpp"
+#include "host/lid_atlas.hpp"
+
+namespace luxgrid::detail {
+
+/// One luminaire as the direct stage sees it.
+struct LuminaireInstance {
+  Vec3 position{0, 0, 0};
+  Vec3 rotation_deg{0, 0, 0};
+  double candela_scale = 1.0;  ///< multiplies the distribution's candela values
+  int lid = 0;                 ///< index into the distributions given to the engine
+};
+
+/// The per-face table of the flat texel index space (kernels/luxgrid_types.h, lg_face).
+std::vector<lg_face> make_face_table(const std::array<FaceGrid, k_face_count>& grids, double workplane_height,
+                                     double luminaire_plane_height);
+lg_luminaire make_device_luminaire(const LuminaireInstance& l);
+
+struct DirectRun {
+  std::vector<float> direct_lux;                           ///< flat, face table order; initial (no MF)
+  std::array<double, LG_FLUX_CHANNELS> channel_flux_lm{};  ///< initial lumens
+  std::vector<float> sensor_lux;
+  double upload_ms = 0, kernel_ms = 0, reduction_ms = 0, sensors_ms = 0, readback_ms = 0;
+};
+
+class DirectEngine {
+ public:
+  DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face_count>& grids, double workplane_height,
+               double luminaire_plane_height, const std::vector<const Photometry*>& distributions,
+               std::size_t luminaire_capacity);
+
+  void set_luminaires(const std::vector<LuminaireInstance>& luminaires);
+  void set_sensors(const std::vector<Sensor>& sensors);
+  /// One full direct update. With read_texels false only the fluxes and sensors come back.
+  void run(DirectRun& out, bool read_texels = true);
+
+  std::size_t texel_count() const { return texel_count_; }
+  const std::vector<lg_face>& face_table() const { return faces_; }
+  const LidAtlas& atlas() const { return atlas_; }
+  const std::vector<lg_luminaire>& device_luminaires() const { return luminaires_; }
+  const BuildReport& build_report() const { return build_report_; }
+  std::size_t work_group_size() const { return local_size_; }
+  bool luminaires_in_constant_memory() const { return luminaires_constant_; }
+
+ private:
+  ClRuntime* runtime_;
+  std::vector<lg_face> faces_;
+  LidAtlas atlas_;
+  std::size_t texel_count_ = 0;
+  std::size_t local_size_ = 64;
+  std::size_t group_count_ = 1;
+  std::size_t luminaire_capacity_ = 1;
+  bool luminaires_constant_ = true;
+  bool luminaires_dirty_ = true;
+  std::vector<lg_luminaire> luminaires_;
+  std::vector<lg_sensor> sensors_;
+  BuildReport build_report_;
+  cl::Program program_;
+  cl::Kernel direct_kernel_, reduce_kernel_, sensor_kernel_;
+  cl::Buffer faces_buf_, lids_buf_, angles_buf_, luts_buf_, luminaires_buf_, direct_buf_, partial_buf_,
+      channel_buf_, sensors_buf_, sensor_lux_buf_;
+  cl::Image2D atlas_image_;
+};
+
+/// Build options of the engine's program (also used by the cache tests).
+std::string direct_program_options(bool luminaires_in_constant_memory);
+/// The embedded files of the engine's program, in build order.
+const std::vector<std::string>& direct_program_files();
+
+}  // namespace luxgrid::detail

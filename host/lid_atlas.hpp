@@ -1,0 +1,31 @@
+#pragma once
+// Device encoding of intensity distributions (docs/lid-encoding.md): every distribution is a
+// block of one float image (the LID atlas), with its exact angles and per-axis lookup tables
+// in two small buffers. No OpenCL here: the engine uploads these arrays as they are, and the
+// scalar reference reads them with the same arithmetic as the kernel.
+#include <luxgrid/photometry.hpp>
+
+#include <vector>
+
+#include "host/device_types.hpp"
+
+namespace luxgrid::detail {
+
+struct LidAtlas {
+  int width = 1;
+  int height = 1;
+  std::vector<float> texels;  // width * height, texel (x, y) at y * width + x
+  std::vector<float> angles;  // all C and gamma angle lists (degrees)
+  std::vector<cl_int> luts;   // all lookup tables
+  std::vector<lg_lid> lids;   // one per distribution, in input order
+};
+
+/// Packs the distributions into shelves of an atlas no wider than max_width and no taller than
+/// max_height (the device's image2d limits). Throws InputError when they do not fit.
+LidAtlas build_lid_atlas(const std::vector<const Photometry*>& distributions, int max_width, int max_height);
+
+/// The kernel's lookup (kernels/photometric.h, lg_intensity after the angles) in the same float
+/// arithmetic: I(c, gamma) of distribution `lid`, c in [0, 360], gamma in [0, 180] degrees.
+float atlas_intensity(const LidAtlas& atlas, int lid, float c_deg, float gamma_deg);
+
+}  // namespace luxgrid::detail

@@ -1,0 +1,47 @@
+#pragma once
+// The luminaire's photometric frame (contract: "rotation_deg"): R = Rz * Ry * Rx maps the
+// luminaire's local axes to the room; gamma = 0 is local -z, C = 0 local +x, C = 90 local +y.
+#include <luxgrid/scene.hpp>
+
+#include <array>
+#include <cmath>
+
+namespace luxgrid::detail {
+
+using Mat3 = std::array<std::array<double, 3>, 3>;  // row-major
+
+inline Mat3 rotation_matrix(const Vec3& rotation_deg) {
+  const double k = 3.14159265358979323846 / 180.0;
+  const double cx = std::cos(rotation_deg[0] * k), sx = std::sin(rotation_deg[0] * k);
+  const double cy = std::cos(rotation_deg[1] * k), sy = std::sin(rotation_deg[1] * k);
+  const double cz = std::cos(rotation_deg[2] * k), sz = std::sin(rotation_deg[2] * k);
+  const Mat3 rx{{{1, 0, 0}, {0, cx, -sx}, {0, sx, cx}}};
+  const Mat3 ry{{{cy, 0, sy}, {0, 1, 0}, {-sy, 0, cy}}};
+  const Mat3 rz{{{cz, -sz, 0}, {sz, cz, 0}, {0, 0, 1}}};
+  auto mul = [](const Mat3& a, const Mat3& b) {
+    Mat3 c{};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        for (int m = 0; m < 3; ++m) c[i][j] += a[i][m] * b[m][j];
+    return c;
+  };
+  return mul(rz, mul(ry, rx));
+}
+
+/// Direction d (room frame) expressed in the luminaire frame: R^T d.
+inline Vec3 to_local(const Mat3& r, const Vec3& d) {
+  return {r[0][0] * d[0] + r[1][0] * d[1] + r[2][0] * d[2], r[0][1] * d[0] + r[1][1] * d[1] + r[2][1] * d[2],
+          r[0][2] * d[0] + r[1][2] * d[1] + r[2][2] * d[2]};
+}
+
+/// Photometric angles (degrees) of a local direction: C in [0, 360), gamma in [0, 180].
+inline std::array<double, 2> photometric_angles_deg(const Vec3& local) {
+  const double rad = 180.0 / 3.14159265358979323846;
+  const double gamma = std::atan2(std::hypot(local[0], local[1]), -local[2]) * rad;
+  double c = std::atan2(local[1], local[0]) * rad;
+  if (c < 0.0) c += 360.0;
+  if (c >= 360.0) c -= 360.0;
+  return {c, gamma};
+}
+
+}  // namespace luxgrid::detail

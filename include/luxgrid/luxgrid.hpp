@@ -1,0 +1,8 @@
+#pragma once
+/// \file luxgrid.hpp
+/// The whole public API of luxgrid. No OpenCL, JSON or GL header is reachable from here.
+#include <luxgrid/devices.hpp>
+#include <luxgrid/error.hpp>
+#include <luxgrid/photometry.hpp>
+#include <luxgrid/surfaces.hpp>
+#include <luxgrid/version.hpp>

@@ -1,0 +1,117 @@
+#pragma once
+/// \file results.hpp
+/// What a computation produces: per-texel grids of every face and the working plane, the CIE
+/// Basic Method surface figures, EN 12464-1 working-plane metrics and sensor values.
+/// All illuminances and fluxes are maintained values (times the maintenance factor), except
+/// `utilance` and `luminaire_lumens` (contract, "Results in OUTDIR").
+
+#include <luxgrid/scene.hpp>
+#include <luxgrid/surfaces.hpp>
+
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace luxgrid {
+
+/// The texel grid of one face (contract: "Texel grid of a face", "Axes of the grids").
+struct FaceGrid {
+  Face face = Face::floor;
+  int nu = 1;
+  int nv = 1;
+  Vec3 origin{0, 0, 0};  ///< room coordinates of the cell corner at (u, v) = (0, 0)
+  Vec3 u_axis{1, 0, 0};  ///< unit vector along u
+  Vec3 v_axis{0, 1, 0};  ///< unit vector along v
+  Vec3 normal{0, 0, 1};  ///< unit normal pointing into the room (up for the working plane)
+  double du = 0.0;       ///< cell size along u (m)
+  double dv = 0.0;       ///< cell size along v (m)
+
+  std::size_t texel_count() const { return static_cast<std::size_t>(nu) * static_cast<std::size_t>(nv); }
+  double area_m2() const { return du * nu * dv * nv; }
+  double cell_area_m2() const { return du * dv; }
+  /// Room coordinates of the centre of texel (iu, iv).
+  Vec3 texel_centre(int iu, int iv) const;
+};
+
+/// The contract's grids for a room: six faces and the working plane, in Face order.
+std::array<FaceGrid, k_face_count> make_face_grids(const Room& room, double workplane_height, double texel_size);
+
+/// Per-texel values of one face, v-major (index iv * nu + iu), in lux (maintained).
+struct FaceResult {
+  FaceGrid grid;
+  std::vector<float> direct_lux;
+  std::vector<float> indirect_lux;
+  double mean_lux = 0.0, min_lux = 0.0, max_lux = 0.0;  ///< of the total (direct + indirect)
+  double direct_flux_lm = 0.0;                           ///< sum over texels of direct E * cell area
+  float total_lux(std::size_t i) const { return direct_lux[i] + indirect_lux[i]; }
+};
+
+/// Basic Method figures of one surface (contract: summary.json "surfaces").
+struct SurfaceResult {
+  double area_m2 = 0.0;
+  double direct_flux_lm = 0.0;  ///< F_j
+  double total_flux_lm = 0.0;   ///< Phi_j
+  double direct_lux = 0.0;      ///< F_j / A_j
+  double indirect_lux = 0.0;    ///< (Phi_j - F_j) / A_j
+  double mean_lux = 0.0;        ///< Phi_j / A_j
+};
+
+/// EN 12464-1 working-plane metrics (maintained values).
+struct WorkplaneMetrics {
+  double mean_lux = 0.0;
+  double min_lux = 0.0;
+  double max_lux = 0.0;
+  double uniformity_u0 = 0.0;  ///< Emin / Emean
+  double diversity_ud = 0.0;   ///< Emin / Emax
+  int nu = 0, nv = 0;
+};
+
+struct SensorResult {
+  Sensor sensor;
+  double direct_lux = 0.0;
+  double indirect_lux = 0.0;
+  double lux() const { return direct_lux + indirect_lux; }
+};
+
+/// Per-stage wall-clock and device times of one update, in milliseconds.
+struct StageTimings {
+  double upload_ms = 0.0;
+  double direct_kernel_ms = 0.0;
+  double reduction_ms = 0.0;
+  double sensors_ms = 0.0;
+  double readback_ms = 0.0;
+  double solve_ms = 0.0;
+  double indirect_ms = 0.0;  ///< radiosity gather (0 in basic mode)
+  double total_ms = 0.0;
+};
+
+struct Results {
+  std::string scene_name;
+  std::string device;                ///< "name (platform)"
+  std::string indirect_mode;         ///< "basic", "radiosity" or "none"
+  double maintenance_factor = 1.0;
+  std::array<SurfaceResult, k_surface_count> surfaces{};
+  std::array<FaceResult, k_face_count> faces{};  ///< Face order, workplane last
+  WorkplaneMetrics workplane;
+  std::vector<SensorResult> sensors;
+  int luminaire_count = 0;
+  double luminaire_lumens = 0.0;     ///< integrated from the candela tables after scaling (initial)
+  double utilance = 0.0;             ///< workplane total flux / luminaire lumens (initial fluxes)
+  std::map<std::string, double> reflectance_used;  ///< e.g. {"ceiling":0.7, ..., "workplane":0.2}
+  StageTimings timing;
+
+  const FaceResult& face(Face f) const { return faces[static_cast<std::size_t>(f)]; }
+  const SurfaceResult& surface(Surface s) const { return surfaces[static_cast<std::size_t>(s)]; }
+};
+
+/// Writes the contract's result files into `outdir` (summary.json, <face>.csv, workplane.csv,
+/// sensors.csv, <face>.exr, <face>.png). Everything is written into a temporary sibling folder
+/// first and renamed into place at the end, so a failure leaves no half-written result set.
+/// Throws RuntimeError when the folder cannot be written.
+void write_results(const Results& results, const std::string& outdir);
+
+/// summary.json as text (the same object write_results writes).
+std::string results_summary_json(const Results& results);
+
+}  // namespace luxgrid

@@ -1,0 +1,96 @@
+#pragma once
+/// \file scene.hpp
+/// A room with luminaires and sensors (the contract's `luxgrid-scene/1`), loaded from JSON or
+/// built in code. Validation follows the contract exactly; every rule violation is an
+/// InputError whose message names the JSON pointer ("office.json: /texel_size: must be > 0").
+
+#include <luxgrid/photometry.hpp>
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace luxgrid {
+
+using Vec3 = std::array<double, 3>;
+
+enum class IndirectMode { basic, radiosity };
+std::string_view indirect_mode_name(IndirectMode m);  // "basic" / "radiosity"
+
+struct Room {
+  double length = 0.0;  ///< along x (m)
+  double width = 0.0;   ///< along y (m)
+  double height = 0.0;  ///< along z (m)
+};
+
+struct Reflectances {
+  double ceiling = 0.0;
+  std::optional<double> frieze;     ///< defaults to walls
+  double walls = 0.0;
+  std::optional<double> workplane;  ///< when absent: derived from the floor cavity
+  std::optional<double> floor;      ///< radiosity mode; defaults to workplane
+};
+
+struct LuminaireSpec {
+  std::string photometry_path;                    ///< as written in the scene (relative to the scene file)
+  std::shared_ptr<const Photometry> photometry;   ///< loaded data (shared between identical paths)
+  Vec3 position{0.0, 0.0, 0.0};                   ///< photometric centre, room coordinates (m)
+  Vec3 rotation_deg{0.0, 0.0, 0.0};               ///< extrinsic X, then Y, then Z (R = Rz*Ry*Rx)
+  std::optional<double> flux_lm;                  ///< rescales relative photometry to this lamp flux
+  double multiplier = 1.0;
+};
+
+struct Sensor {
+  std::string name;
+  Vec3 position{0.0, 0.0, 0.0};
+  Vec3 normal{0.0, 0.0, 1.0};  ///< normalised by the loader
+};
+
+struct Scene {
+  std::string format = "luxgrid-scene/1";
+  std::string name;          ///< defaults to the file stem
+  std::string source_file;   ///< the JSON file it came from (empty when built in code)
+  Room room;
+  double workplane_height = 0.85;
+  std::optional<double> luminaire_plane_height;  ///< defaults to the mean z of the luminaires
+  Reflectances reflectance;
+  double maintenance_factor = 1.0;
+  double texel_size = 0.05;
+  IndirectMode indirect = IndirectMode::basic;
+  double patch_size = 0.25;
+  std::vector<LuminaireSpec> luminaires;
+  std::vector<Sensor> sensors;
+
+  /// luminaire_plane_height, or the mean luminaire z when it is not given.
+  double effective_luminaire_plane_height() const;
+};
+
+/// Hard limit of the contract: at most 2^24 texels over all faces and the working plane.
+inline constexpr long long k_max_texels = 1LL << 24;
+
+/// Texel count the scene asks for (six faces plus the working plane), computed without
+/// allocating; saturates instead of overflowing.
+long long requested_texel_count(const Room& room, double texel_size);
+
+/// Loads and validates a scene file, including its photometry files (resolved relative to the
+/// scene file). Throws InputError naming the file and the JSON pointer.
+Scene load_scene(const std::string& path);
+
+/// Parses scene JSON text; `file_name` is used in messages and `base_dir` resolves photometry.
+Scene parse_scene(const std::string& json_text, const std::string& file_name, const std::string& base_dir);
+
+/// Checks every contract rule on a scene built in code (photometry must be loaded).
+/// Messages use the JSON pointer of the offending value, prefixed by `scene.name`.
+void validate_scene(const Scene& scene);
+
+/// The scene as `luxgrid-scene/1` JSON text (what the viewer's "save" writes).
+std::string scene_to_json(const Scene& scene);
+
+/// The photometry of luminaire `i` with the scene's flux scaling and multiplier applied:
+/// candela times multiplier, times flux_lm / rated_lumens when flux_lm is given
+/// (for absolute photometry: flux_lm / integrated luminaire lumens).
+double luminaire_candela_scale(const LuminaireSpec& luminaire);
+
+}  // namespace luxgrid

@@ -1,0 +1,98 @@
+/* Structs and constants shared by the host (C++) and the OpenCL C 1.2 kernels.
+ * This is the only definition of each device struct; the host checks every size and offset
+ * with static_assert (host/device_types.hpp). Vectors are explicit 16-byte float4 so both
+ * sides agree on alignment. */
+#ifndef LUXGRID_TYPES_H
+#define LUXGRID_TYPES_H
+
+#ifdef __OPENCL_VERSION__
+typedef float lg_float;
+typedef float4 lg_float4;
+typedef int lg_int;
+#else
+#include <CL/cl_platform.h>
+typedef cl_float lg_float;
+typedef cl_float4 lg_float4;
+typedef cl_int lg_int;
+#endif
+
+/* Face indices: equal to luxgrid::Face. */
+#define LG_FACE_FLOOR 0
+#define LG_FACE_CEILING 1
+#define LG_FACE_WALL_X0 2
+#define LG_FACE_WALL_X1 3
+#define LG_FACE_WALL_Y0 4
+#define LG_FACE_WALL_Y1 5
+#define LG_FACE_WORKPLANE 6
+#define LG_FACE_COUNT 7
+
+/* Flux channels of the reduction: one per face, then the two wall bands of the Basic Method
+ * (a wall texel gives its flux to the bands by the fraction of its area in each). */
+#define LG_CHANNEL_FRIEZE 7
+#define LG_CHANNEL_WALLS 8
+#define LG_FLUX_CHANNELS 9
+
+/* Near-field rule (docs/direct.md): a texel whose size s (larger side) seen from the source at
+ * distance r has s/r >= LG_NEAR_FIELD_RATIO is integrated over its cell: n x n sub-cells with
+ * n = min(ceil(LG_SUBCELLS_PER_RATIO * s / r), LG_MAX_SUBCELLS), each weighted by its exact solid
+ * angle. Below the ratio the centre value is within 0.1 % of the cell mean (contract). */
+#define LG_NEAR_FIELD_RATIO 0.05f
+#define LG_SUBCELLS_PER_RATIO 12.0f
+#define LG_MAX_SUBCELLS 16
+
+/* One face's texel grid in the flat texel index space. */
+typedef struct {
+  lg_float4 origin; /* room coordinates of the corner (u, v) = (0, 0) */
+  lg_float4 u_axis; /* unit vector along u */
+  lg_float4 v_axis; /* unit vector along v */
+  lg_float4 normal; /* unit normal into the room */
+  lg_float du;      /* cell size along u (m) */
+  lg_float dv;      /* cell size along v (m) */
+  lg_int nu;
+  lg_int nv;
+  lg_int first_texel; /* index of texel (0, 0) in the flat arrays */
+  lg_int is_wall;     /* 1 for the four walls: their flux also goes to the bands */
+  lg_float band_low_z;  /* working-plane height: bottom of the "walls" band */
+  lg_float band_high_z; /* luminaire-plane height: bottom of the "frieze" band */
+} lg_face;
+
+/* One luminaire instance. */
+typedef struct {
+  lg_float4 position;  /* photometric centre (xyz); w = candela scale factor */
+  lg_float4 to_local0; /* rows of R^T (R = Rz*Ry*Rx): local = R^T (p - position) */
+  lg_float4 to_local1;
+  lg_float4 to_local2;
+  lg_int lid;          /* index into the lg_lid table */
+  lg_int pad0;
+  lg_int pad1;
+  lg_int pad2;
+} lg_luminaire;
+
+/* Where one intensity distribution lives on the device (docs/lid-encoding.md).
+ * The candela table is a block of the LID atlas image: texel (atlas_x + ic, atlas_y + ig) holds
+ * I(c[ic], gamma[ig]). The exact angles are in the angle buffer; a uniform lookup table per
+ * axis maps an angle to the interval that holds it (or one below), so the kernel finds the
+ * exact interval with at most a few compares and interpolates with the same fractions as the
+ * host. */
+typedef struct {
+  lg_int atlas_x;
+  lg_int atlas_y;
+  lg_int n_c;       /* C angles, including 360 */
+  lg_int n_gamma;   /* gamma angles, 0 .. 180 */
+  lg_int c_angles;  /* offset of the C angles (degrees) in the angle buffer */
+  lg_int g_angles;  /* offset of the gamma angles */
+  lg_int c_lut;     /* offset of the C lookup table in the LUT buffer */
+  lg_int g_lut;
+  lg_int c_lut_size;
+  lg_int g_lut_size;
+  lg_float c_lut_scale; /* LUT cells per degree */
+  lg_float g_lut_scale;
+} lg_lid;
+
+/* One sensor: a point with its own normal. */
+typedef struct {
+  lg_float4 position;
+  lg_float4 normal;
+} lg_sensor;
+
+#endif

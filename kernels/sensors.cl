@@ -1,0 +1,23 @@
+/* Point illuminance at sensors with arbitrary normals: E = sum I cos(theta) / r^2, with
+ * cos(theta) clamped at 0 for a sensor facing away. Same lookup path as the texels. */
+__kernel void lg_sensors(LG_LUM_SPACE const lg_luminaire* lums, const int luminaire_count,
+                         __constant const lg_lid* lids, __read_only image2d_t atlas,
+                         __global const float* angles, __global const int* luts,
+                         __global const lg_sensor* sensors, const int sensor_count, __global float* sensor_lux) {
+  const int i = (int)get_global_id(0);
+  if (i >= sensor_count) return;
+  const float3 p = sensors[i].position.xyz;
+  const float3 n = sensors[i].normal.xyz;
+  float e = 0.0f;
+  for (int k = 0; k < luminaire_count; ++k) {
+    const float3 to_lum = lums[k].position.xyz - p;
+    const float r2 = dot(to_lum, to_lum);
+    if (r2 <= 0.0f) continue;
+    const float inv_r = rsqrt(r2);
+    const float cos_theta = dot(n, to_lum) * inv_r;
+    if (cos_theta <= 0.0f) continue;
+    const float I = lg_intensity(lids[lums[k].lid], atlas, angles, luts, lg_to_local(&lums[k], p));
+    e += lums[k].position.w * I * cos_theta * inv_r * inv_r;
+  }
+  sensor_lux[i] = e;
+}
