@@ -1,0 +1,332 @@
+// Kernel-level tests of the direct stage against independent references (issue 4, item 6).
+#include <gtest/gtest.h>
+
+#include <luxgrid/photometry.hpp>
+#include <luxgrid/results.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include "host/direct_engine.hpp"
+#include "host/direct_reference.hpp"
+#include "support/device_fixture.hpp"
+
+namespace luxgrid {
+namespace {
+
+constexpr double k_pi = 3.14159265358979323846;
+
+std::vector<double> range(double a, double b, double step) {
+  std::vector<double> v;
+  const int n = static_cast<int>(std::lround((b - a) / step));
+  for (int i = 0; i <= n; ++i) v.push_back(a + step * i);
+  return v;
+}
+
+// I(C, gamma) sampled on a grid; `f` in candela.
+template <class F>
+Photometry table(const std::vector<double>& c, const std::vector<double>& g, F f) {
+  std::vector<double> cd;
+  for (double ci : c)
+    for (double gi : g) cd.push_back(f(ci, gi));
+  return photometry_from_table(c, g, cd, "test-table");
+}
+
+Photometry isotropic(double cd) {
+  return table({0.0}, {0.0, 90.0, 180.0}, [&](double, double) { return cd; });
+}
+
+// I = 1000 cos(gamma) on the lower hemisphere (CIE 171 test case 5.2).
+Photometry cosine_lobe(double i0) {
+  return table({0.0}, range(0, 180, 0.5), [&](double, double g) { return g <= 90 ? i0 * std::cos(g * k_pi / 180) : 0.0; });
+}
+
+// I = 500 (1 + cos C) cos(gamma): bright toward C = 0, dark toward C = 180.
+Photometry asymmetric() {
+  return table(range(0, 360, 5), range(0, 180, 2.5), [](double c, double g) {
+    return g <= 90 ? 500.0 * (1.0 + std::cos(c * k_pi / 180)) * std::cos(g * k_pi / 180) : 0.0;
+  });
+}
+
+// A distribution on an irregular grid with an uplight part, like real files mixing steps.
+Photometry irregular() {
+  std::vector<double> c = {0, 10, 22.5, 45, 60, 90, 135, 180, 200, 270, 300, 330, 360};
+  std::vector<double> g = {0, 2.5, 5, 10, 15, 25, 35, 45, 55, 60, 65, 70, 75, 80, 85, 87.5, 90, 100, 120, 150, 180};
+  return table(c, g, [](double ci, double gi) {
+    return 300.0 + 200.0 * std::cos(gi * k_pi / 90) + 80.0 * std::sin(ci * k_pi / 120) * std::sin(gi * k_pi / 180);
+  });
+}
+
+struct RoomSetup {
+  Room room;
+  double workplane = 0.85;
+  double luminaire_plane = 2.6;
+  double texel = 0.1;
+  std::vector<const Photometry*> lids;
+  std::vector<detail::LuminaireInstance> luminaires;
+};
+
+std::vector<detail::ReferenceLuminaire> reference_of(const RoomSetup& s) {
+  std::vector<detail::ReferenceLuminaire> r;
+  for (const auto& l : s.luminaires) r.push_back({s.lids[static_cast<std::size_t>(l.lid)], l.position, l.rotation_deg, l.candela_scale});
+  return r;
+}
+
+class DirectKernel : public test::DeviceTest {
+ protected:
+  detail::DirectRun run(const RoomSetup& s, const std::vector<Sensor>& sensors = {}) {
+    grids_ = make_face_grids(s.room, s.workplane, s.texel);
+    detail::DirectEngine engine(runtime(), grids_, s.workplane, s.luminaire_plane, s.lids, s.luminaires.size());
+    engine.set_luminaires(s.luminaires);
+    engine.set_sensors(sensors);
+    detail::DirectRun out;
+    engine.run(out);
+    return out;
+  }
+  std::array<FaceGrid, k_face_count> grids_;
+};
+
+double face_flux_sum(const detail::DirectRun& r) {
+  double sum = 0;
+  for (int f = 0; f < 6; ++f) sum += r.channel_flux_lm[static_cast<std::size_t>(f)];
+  return sum;
+}
+
+// CIE 171:2006 test case 5.2: I = 1000 cos(gamma) cd, 3 m above a plane. With theta = gamma,
+// E = I(gamma) cos(gamma) / r^2 = 1000 cos^4(gamma) / 9. Solving the table values for the
+// horizontal offset d (tan gamma = d / 3) gives the points of a 0.5 m grid: A (0,0), B (0.5,0),
+// C (1,0), D (1.5,0), E (0.5,0.5), F (1,0.5), G (1.5,0.5), H (1,1), I (1.5,1), J (1.5,1.5).
+struct CiePoint {
+  const char* name;
+  double dx, dy, lux;
+};
+const CiePoint k_cie_5_2[] = {{"A", 0, 0, 111.11},   {"B", 0.5, 0, 105.21}, {"C", 1, 0, 90.02},   {"D", 1.5, 0, 71.11},
+                              {"E", 0.5, 0.5, 99.73}, {"F", 1, 0.5, 85.64}, {"G", 1.5, 0.5, 68.06}, {"H", 1, 1, 74.36},
+                              {"I", 1.5, 1, 59.98},  {"J", 1.5, 1.5, 49.39}};
+
+TEST_F(DirectKernel, Cie171Case5_2AtSensorsAndTexelCentres) {
+  const Photometry lobe = cosine_lobe(1000);
+  RoomSetup s;
+  s.room = {6.0, 6.0, 4.0};
+  s.workplane = 0.0;
+  s.luminaire_plane = 3.0;
+  s.texel = 0.1;
+  s.lids = {&lobe};
+  // At (3.05, 3.05, 3) the floor texel centres (0.05 + 0.1 k) fall on the 0.5 m grid.
+  const Vec3 source{3.05, 3.05, 3.0};
+  s.luminaires = {{source, {0, 0, 0}, 1.0, 0}};
+  std::vector<Sensor> sensors;
+  for (const auto& p : k_cie_5_2) sensors.push_back({p.name, {source[0] + p.dx, source[1] + p.dy, 0.0}, {0, 0, 1}});
+  const auto out = run(s, sensors);
+  const FaceGrid& floor = grids_[0];
+  for (std::size_t i = 0; i < sensors.size(); ++i) {
+    const auto& p = k_cie_5_2[i];
+    EXPECT_NEAR(out.sensor_lux[i], p.lux, 0.005 * p.lux) << "sensor " << p.name;
+    const int iu = static_cast<int>(std::lround((source[0] + p.dx - 0.05) / 0.1));
+    const int iv = static_cast<int>(std::lround((source[1] + p.dy - 0.05) / 0.1));
+    const float texel = out.direct_lux[static_cast<std::size_t>(iv * floor.nu + iu)];
+    EXPECT_NEAR(texel, p.lux, 0.005 * p.lux) << "texel at point " << p.name;
+  }
+}
+
+// CIE 171 test case 5.4-style conservation: all flux lands on the six faces of a closed room.
+TEST_F(DirectKernel, FaceFluxesSumToTheLuminaireFlux) {
+  const Photometry iso = isotropic(1000.0 / (4 * k_pi));  // 1000 lm
+  const Photometry asym = asymmetric();
+  const Photometry irr = irregular();
+  const double asym_lm = integrate_flux(asym).total_lm;
+  const double irr_lm = integrate_flux(irr).total_lm;
+  struct Case {
+    const Photometry* p;
+    double lm;
+    Vec3 pos, rot;
+  };
+  const Case cases[] = {
+      {&iso, 1000.0, {3.0, 2.0, 2.6}, {0, 0, 0}},
+      {&iso, 1000.0, {0.05, 1.3, 1.7}, {0, 0, 0}},   // 5 cm from wall_x0
+      {&iso, 1000.0, {5.2, 3.97, 2.95}, {0, 0, 0}},  // 3 cm from wall_y1, 5 cm below the ceiling
+      {&asym, asym_lm, {1.1, 2.9, 2.2}, {0, 0, 37}},
+      {&asym, asym_lm, {4.0, 0.05, 2.5}, {30, 20, 45}},  // 5 cm from wall_y0, tilted
+      {&irr, irr_lm, {2.5, 1.5, 1.2}, {80, -10, 10}},
+  };
+  for (const auto& c : cases) {
+    RoomSetup s;
+    s.room = {6.0, 4.0, 3.0};
+    s.texel = 0.05;
+    s.workplane = 0.85;
+    s.luminaire_plane = std::max(0.9, c.pos[2]);
+    s.lids = {c.p};
+    s.luminaires = {{c.pos, c.rot, 1.0, 0}};
+    const auto out = run(s);
+    const double total = face_flux_sum(out);
+    EXPECT_NEAR(total, c.lm, 0.001 * c.lm) << "source at " << c.pos[0] << "," << c.pos[1] << "," << c.pos[2];
+    // Contract identity: ceiling + frieze + walls + workplane = luminaire lumens.
+    const double bands = out.channel_flux_lm[LG_FACE_CEILING] + out.channel_flux_lm[LG_CHANNEL_FRIEZE] +
+                         out.channel_flux_lm[LG_CHANNEL_WALLS] + out.channel_flux_lm[LG_FACE_WORKPLANE];
+    EXPECT_NEAR(bands, c.lm, 0.001 * c.lm);
+    // The device reduction equals the host sum of its own texels times cell area.
+    double wp = 0;
+    const FaceGrid& g = grids_[LG_FACE_WORKPLANE];
+    const std::size_t first = out.direct_lux.size() - g.texel_count();
+    for (std::size_t i = first; i < out.direct_lux.size(); ++i) wp += out.direct_lux[i] * g.cell_area_m2();
+    EXPECT_NEAR(out.channel_flux_lm[LG_FACE_WORKPLANE], wp, 1e-4 * c.lm);
+  }
+}
+
+// For an isotropic source the flux on a face is I times its solid angle, which has a closed
+// form (sum over corners of atan(xy / (h r))). Check the ceiling of a room exactly.
+TEST_F(DirectKernel, CeilingFluxMatchesTheClosedFormSolidAngle) {
+  const double cd = 100.0;
+  const Photometry iso = isotropic(cd);
+  RoomSetup s;
+  s.room = {5.0, 3.0, 3.0};
+  s.texel = 0.05;
+  s.lids = {&iso};
+  const Vec3 p{1.2, 0.9, 2.8};
+  s.luminaire_plane = 2.8;
+  s.luminaires = {{p, {0, 0, 0}, 1.0, 0}};
+  const auto out = run(s);
+  const double h = 3.0 - p[2];
+  auto corner = [&](double x, double y) { return std::atan(x * y / (h * std::sqrt(x * x + y * y + h * h))); };
+  const double x0 = -p[0], x1 = 5.0 - p[0], y0 = -p[1], y1 = 3.0 - p[1];
+  const double omega = corner(x1, y1) - corner(x0, y1) - corner(x1, y0) + corner(x0, y0);
+  EXPECT_NEAR(out.channel_flux_lm[LG_FACE_CEILING], cd * omega, 5e-4 * cd * omega);
+}
+
+TEST_F(DirectKernel, RotationAboutZPutsC0OnPlusY) {
+  const Photometry asym = asymmetric();
+  RoomSetup s;
+  s.room = {4.0, 4.0, 3.0};
+  s.workplane = 0.0;
+  s.luminaire_plane = 2.0;
+  s.lids = {&asym};
+  s.luminaires = {{{2.0, 2.0, 2.0}, {0, 0, 90}, 1.0, 0}};
+  // Points 1 m from the foot point, on the floor 2 m below: gamma = atan(1/2) for all four.
+  const std::vector<Sensor> sensors = {{"+y", {2, 3, 0}, {0, 0, 1}}, {"-y", {2, 1, 0}, {0, 0, 1}},
+                                       {"+x", {3, 2, 0}, {0, 0, 1}}, {"-x", {1, 2, 0}, {0, 0, 1}}};
+  const auto out = run(s, sensors);
+  // Rz(90) turns local +x (C = 0) to room +y and local +y (C = 90) to room -x, so
+  // +y sees C = 0 (1 + cos 0 = 2), -y sees C = 180 (0), +x and -x see C = 270 / 90 (1).
+  // The expected values use the table's own bilinear value at gamma = atan(1/2) (the 2.5 degree
+  // grid is 2.4e-4 below the analytic cosine there); C = 0, 90, 180, 270 are grid nodes.
+  const double g = std::atan(0.5);
+  const double r2 = 5.0;
+  const double e_c90 = asym.intensity_cd(90.0, g * 180.0 / k_pi) * std::cos(g) / r2;
+  EXPECT_NEAR(e_c90, 500.0 * std::cos(g) * std::cos(g) / r2, 3e-4 * e_c90);
+  EXPECT_NEAR(out.sensor_lux[0], 2 * e_c90, 1e-4 * e_c90);
+  EXPECT_NEAR(out.sensor_lux[1], 0.0, 1e-4 * e_c90);
+  EXPECT_NEAR(out.sensor_lux[2], e_c90, 1e-4 * e_c90);
+  EXPECT_NEAR(out.sensor_lux[3], e_c90, 1e-4 * e_c90);
+}
+
+void expect_matches_reference(const detail::DirectRun& out, const std::vector<double>& ref, double tolerance) {
+  ASSERT_EQ(out.direct_lux.size(), ref.size());
+  double max = 0;
+  for (double v : ref) max = std::max(max, v);
+  double worst = 0;
+  std::size_t worst_i = 0;
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    if (ref[i] <= 0.01 * max) continue;
+    const double rel = std::fabs(out.direct_lux[i] - ref[i]) / ref[i];
+    if (rel > worst) {
+      worst = rel;
+      worst_i = i;
+    }
+  }
+  EXPECT_LT(worst, tolerance) << "texel " << worst_i << ": device " << out.direct_lux[worst_i] << " reference " << ref[worst_i];
+}
+
+TEST_F(DirectKernel, GeneralRotationMatchesDoublePrecisionHost) {
+  const Photometry asym = asymmetric();
+  RoomSetup s;
+  s.room = {6.0, 4.0, 3.0};
+  s.texel = 0.1;
+  s.lids = {&asym};
+  s.luminaires = {{{2.2, 1.7, 2.4}, {30, 20, 45}, 1.0, 0}};
+  const auto out = run(s);
+  expect_matches_reference(out, detail::reference_direct_lux(grids_, reference_of(s)), 1e-4);
+}
+
+TEST_F(DirectKernel, RandomScenesMatchDoublePrecisionHost) {
+  const Photometry asym = asymmetric();
+  const Photometry irr = irregular();
+  const Photometry lobe = cosine_lobe(800);
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int scene = 0; scene < 3; ++scene) {
+    RoomSetup s;
+    s.room = {3.0 + 5 * unit(rng), 2.5 + 4 * unit(rng), 2.5 + 1.5 * unit(rng)};
+    s.texel = 0.08 + 0.1 * unit(rng);
+    s.workplane = 0.75;
+    s.lids = {&asym, &irr, &lobe};
+    const int n = 1 + scene * 3;
+    double zsum = 0;
+    for (int k = 0; k < n; ++k) {
+      const Vec3 pos{s.room.length * (0.05 + 0.9 * unit(rng)), s.room.width * (0.05 + 0.9 * unit(rng)),
+                     s.workplane + 0.2 + (s.room.height - s.workplane - 0.3) * unit(rng)};
+      zsum += pos[2];
+      s.luminaires.push_back({pos, {360 * unit(rng) - 180, 90 * unit(rng) - 45, 360 * unit(rng)}, 0.5 + unit(rng), k % 3});
+    }
+    s.luminaire_plane = zsum / n;
+    const auto out = run(s);
+    expect_matches_reference(out, detail::reference_direct_lux(grids_, reference_of(s)), 1e-4);
+  }
+}
+
+TEST_F(DirectKernel, BitIdenticalRunToRun) {
+  const Photometry irr = irregular();
+  RoomSetup s;
+  s.room = {6.0, 4.0, 3.0};
+  s.texel = 0.05;
+  s.lids = {&irr};
+  s.luminaires = {{{1.5, 1.0, 2.6}, {0, 0, 0}, 1.0, 0}, {{4.5, 3.0, 2.6}, {0, 10, 30}, 2.0, 0}};
+  const auto a = run(s);
+  const auto b = run(s);
+  ASSERT_EQ(a.direct_lux.size(), b.direct_lux.size());
+  EXPECT_EQ(std::memcmp(a.direct_lux.data(), b.direct_lux.data(), a.direct_lux.size() * sizeof(float)), 0);
+  EXPECT_EQ(std::memcmp(a.channel_flux_lm.data(), b.channel_flux_lm.data(), sizeof(a.channel_flux_lm)), 0);
+}
+
+TEST_F(DirectKernel, SensorMatchesHostPointReferenceWithAnyNormal) {
+  const Photometry irr = irregular();
+  RoomSetup s;
+  s.room = {6.0, 4.0, 3.0};
+  s.lids = {&irr};
+  s.luminaires = {{{1.5, 1.0, 2.6}, {10, 20, 30}, 1.5, 0}, {{4.5, 3.0, 2.2}, {0, 0, 0}, 1.0, 0}};
+  std::vector<Sensor> sensors;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> gauss;
+  for (int i = 0; i < 20; ++i) {
+    Vec3 n{gauss(rng), gauss(rng), gauss(rng)};
+    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (auto& c : n) c /= len;
+    sensors.push_back({"s", {0.3 + 5.4 * (i % 5) / 4.0, 0.3 + 3.4 * (i / 5) / 3.0, 0.5 + 0.1 * i}, n});
+  }
+  const auto out = run(s, sensors);
+  const auto ref = reference_of(s);
+  for (std::size_t i = 0; i < sensors.size(); ++i) {
+    const double e = detail::reference_point_lux(sensors[i].position, sensors[i].normal, ref);
+    EXPECT_NEAR(out.sensor_lux[i], e, 1e-4 * std::max(e, 1.0)) << "sensor " << i;
+  }
+}
+
+TEST_F(DirectKernel, HostFloatScalarLoopAgreesWithDevice) {
+  const Photometry irr = irregular();
+  RoomSetup s;
+  s.room = {6.0, 4.0, 3.0};
+  s.texel = 0.1;
+  s.lids = {&irr};
+  s.luminaires = {{{1.5, 1.0, 2.6}, {0, 0, 0}, 1.0, 0}, {{4.5, 3.0, 2.6}, {0, 10, 30}, 2.0, 0}};
+  grids_ = make_face_grids(s.room, s.workplane, s.texel);
+  detail::DirectEngine engine(runtime(), grids_, s.workplane, s.luminaire_plane, s.lids, 2);
+  engine.set_luminaires(s.luminaires);
+  detail::DirectRun out;
+  engine.run(out);
+  const auto scalar = detail::scalar_direct_lux(engine.face_table(), engine.device_luminaires(), engine.atlas());
+  std::vector<double> as_double(scalar.begin(), scalar.end());
+  expect_matches_reference(out, as_double, 1e-5);
+}
+
+}  // namespace
+}  // namespace luxgrid
