@@ -1,0 +1,303 @@
+// The public Engine: scene -> photometry -> device -> solve -> results (one direction only).
+#include <luxgrid/engine.hpp>
+#include <luxgrid/error.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "host/basic_method.hpp"
+#include "host/cl_runtime.hpp"
+#include "host/direct_engine.hpp"
+#include "host/direct_reference.hpp"
+
+namespace luxgrid {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+}  // namespace
+
+struct Engine::Impl {
+  Scene scene;
+  EngineOptions options;
+  std::string mode;  // "basic", "radiosity", "none"
+  detail::ClRuntime runtime;
+  std::array<FaceGrid, k_face_count> grids;
+  double workplane_height = 0.0;
+  double luminaire_plane_height = 0.0;
+  std::vector<const Photometry*> distributions;  // unique, atlas order
+  std::vector<int> luminaire_lid;                // per luminaire
+  std::vector<double> luminaire_lumens;          // per luminaire, after scaling (initial)
+  std::unique_ptr<detail::DirectEngine> direct;
+  detail::BasicMethodSystem system;
+  std::array<double, k_surface_count> reflectance{};
+  std::map<std::string, double> reflectance_used;
+  detail::DirectRun last_run;
+
+  Impl(Scene s, const EngineOptions& o) : scene(std::move(s)), options(o), runtime(o.device) {
+    validate_scene(scene);
+    const IndirectMode m = options.indirect.value_or(scene.indirect);
+    mode = options.direct_only ? "none" : std::string(indirect_mode_name(m));
+    if (mode == "radiosity") {
+      throw InputError(scene.name + ": /indirect: the radiosity mode is not available in this build; use \"basic\"");
+    }
+    workplane_height = scene.workplane_height;
+    luminaire_plane_height = scene.effective_luminaire_plane_height();
+    grids = make_face_grids(scene.room, workplane_height, scene.texel_size);
+
+    for (const auto& l : scene.luminaires) {
+      const Photometry* p = l.photometry.get();
+      auto it = std::find(distributions.begin(), distributions.end(), p);
+      if (it == distributions.end()) {
+        distributions.push_back(p);
+        it = distributions.end() - 1;
+      }
+      luminaire_lid.push_back(static_cast<int>(it - distributions.begin()));
+    }
+    direct = std::make_unique<detail::DirectEngine>(runtime, grids, workplane_height, luminaire_plane_height,
+                                                     distributions, scene.luminaires.size());
+    direct->set_sensors(scene.sensors);
+    upload_luminaires();
+
+    system = detail::basic_method_system({scene.room.length, scene.room.width, scene.room.height, workplane_height,
+                                          luminaire_plane_height});
+    resolve_reflectances();
+  }
+
+  void resolve_reflectances() {
+    const Reflectances& r = scene.reflectance;
+    const double frieze = r.frieze.value_or(r.walls);
+    double workplane = 0.0;
+    if (r.workplane) {
+      workplane = *r.workplane;
+    } else {
+      // Contract: without reflectance.workplane the Basic Method uses the floor cavity's
+      // effective reflectance (floor + walls below the working plane).
+      workplane = detail::floor_cavity_reflectance(r.floor.value_or(0.0), r.walls, scene.room.length, scene.room.width,
+                                                   workplane_height);
+    }
+    reflectance = {r.ceiling, frieze, r.walls, workplane};
+    reflectance_used = {{"ceiling", r.ceiling}, {"frieze", frieze}, {"walls", r.walls}, {"workplane", workplane}};
+    if (r.floor) reflectance_used["floor"] = *r.floor;
+  }
+
+  void upload_luminaires() {
+    std::vector<detail::LuminaireInstance> instances;
+    luminaire_lumens.clear();
+    for (std::size_t i = 0; i < scene.luminaires.size(); ++i) {
+      const auto& l = scene.luminaires[i];
+      const double scale = luminaire_candela_scale(l);
+      instances.push_back({l.position, l.rotation_deg, scale, luminaire_lid[i]});
+      luminaire_lumens.push_back(scale * integrate_flux(*l.photometry).total_lm);
+    }
+    direct->set_luminaires(instances);
+  }
+
+  // Band of a wall point at height z (contract: the band that holds the texel centre; below
+  // the working plane the working plane's offset applies).
+  Surface wall_band(double z) const {
+    if (z > luminaire_plane_height) return Surface::frieze;
+    if (z >= workplane_height) return Surface::walls;
+    return Surface::workplane;
+  }
+
+  Results compute() {
+    const auto t0 = Clock::now();
+    Results res;
+    res.scene_name = scene.name;
+    res.device = runtime.display_name();
+    res.indirect_mode = mode;
+    res.maintenance_factor = scene.maintenance_factor;
+    res.luminaire_count = static_cast<int>(scene.luminaires.size());
+    res.reflectance_used = reflectance_used;
+    for (double lm : luminaire_lumens) res.luminaire_lumens += lm;
+
+    direct->run(last_run, true);
+    const auto& ch = last_run.channel_flux_lm;
+
+    // Basic Method (paper eqs. 5-11), on initial fluxes.
+    const auto t_solve = Clock::now();
+    const std::array<double, k_surface_count> F = {ch[LG_FACE_CEILING], ch[LG_CHANNEL_FRIEZE], ch[LG_CHANNEL_WALLS],
+                                                   ch[LG_FACE_WORKPLANE]};
+    detail::BasicMethodSolution sol;
+    if (mode == "none") {
+      sol.direct_flux_lm = F;
+      sol.total_flux_lm = F;
+      for (std::size_t j = 0; j < k_surface_count; ++j) {
+        if (system.area_m2[j] <= 0) sol.direct_flux_lm[j] = sol.total_flux_lm[j] = 0;
+      }
+    } else {
+      sol = detail::solve_basic_method(system, reflectance, F);
+    }
+    res.timing.solve_ms = ms_since(t_solve);
+
+    const double mf = scene.maintenance_factor;
+    for (std::size_t j = 0; j < k_surface_count; ++j) {
+      SurfaceResult& s = res.surfaces[j];
+      s.area_m2 = system.area_m2[j];
+      if (s.area_m2 <= 0) continue;  // a zero-area surface stays, with every figure 0
+      s.direct_flux_lm = mf * sol.direct_flux_lm[j];
+      s.total_flux_lm = mf * sol.total_flux_lm[j];
+      s.direct_lux = s.direct_flux_lm / s.area_m2;
+      s.mean_lux = s.total_flux_lm / s.area_m2;
+      s.indirect_lux = s.mean_lux - s.direct_lux;
+    }
+    auto offset = [&](Surface s) { return static_cast<float>(res.surfaces[static_cast<std::size_t>(s)].indirect_lux); };
+
+    std::size_t first = 0;
+    for (std::size_t f = 0; f < k_face_count; ++f) {
+      FaceResult& fr = res.faces[f];
+      fr.grid = grids[f];
+      const std::size_t n = fr.grid.texel_count();
+      fr.direct_lux.resize(n);
+      fr.indirect_lux.resize(n);
+      const Face face = fr.grid.face;
+      double sum = 0, direct_sum = 0, mn = std::numeric_limits<double>::infinity(), mx = 0;
+      for (int iv = 0; iv < fr.grid.nv; ++iv) {
+        float ie = 0;
+        if (face == Face::ceiling) {
+          ie = offset(Surface::ceiling);
+        } else if (face == Face::floor || face == Face::workplane) {
+          ie = offset(Surface::workplane);
+        } else {
+          ie = offset(wall_band(fr.grid.origin[2] + (iv + 0.5) * fr.grid.dv));
+        }
+        for (int iu = 0; iu < fr.grid.nu; ++iu) {
+          const std::size_t i = static_cast<std::size_t>(iv) * static_cast<std::size_t>(fr.grid.nu) + static_cast<std::size_t>(iu);
+          const float e = static_cast<float>(mf) * last_run.direct_lux[first + i];
+          fr.direct_lux[i] = e;
+          fr.indirect_lux[i] = ie;
+          const double total = static_cast<double>(e) + ie;
+          sum += total;
+          direct_sum += e;
+          mn = std::min(mn, total);
+          mx = std::max(mx, total);
+        }
+      }
+      fr.mean_lux = sum / static_cast<double>(n);
+      fr.min_lux = mn;
+      fr.max_lux = mx;
+      fr.direct_flux_lm = direct_sum * fr.grid.cell_area_m2();
+      first += n;
+    }
+    const FaceResult& wp = res.face(Face::workplane);
+    res.workplane.mean_lux = wp.mean_lux;
+    res.workplane.min_lux = wp.min_lux;
+    res.workplane.max_lux = wp.max_lux;
+    res.workplane.uniformity_u0 = wp.mean_lux > 0 ? wp.min_lux / wp.mean_lux : 0.0;
+    res.workplane.diversity_ud = wp.max_lux > 0 ? wp.min_lux / wp.max_lux : 0.0;
+    res.workplane.nu = wp.grid.nu;
+    res.workplane.nv = wp.grid.nv;
+    // Utilance: a ratio of initial fluxes (CIE 52), so without the maintenance factor.
+    res.utilance = res.luminaire_lumens > 0 ? sol.total_flux_lm[static_cast<std::size_t>(Surface::workplane)] / res.luminaire_lumens : 0.0;
+
+    for (std::size_t i = 0; i < scene.sensors.size(); ++i) {
+      SensorResult sr;
+      sr.sensor = scene.sensors[i];
+      sr.direct_lux = mf * last_run.sensor_lux[i];
+      sr.indirect_lux = offset(sensor_surface(sr.sensor));
+      res.sensors.push_back(sr);
+    }
+
+    res.timing.upload_ms = last_run.upload_ms;
+    res.timing.direct_kernel_ms = last_run.kernel_ms;
+    res.timing.reduction_ms = last_run.reduction_ms;
+    res.timing.sensors_ms = last_run.sensors_ms;
+    res.timing.readback_ms = last_run.readback_ms;
+    res.timing.total_ms = ms_since(t0);
+    return res;
+  }
+
+  // Contract: a sensor on a face (within 1 mm of its plane, normal along the face normal) takes
+  // that face's band; any other sensor takes the working plane's offset.
+  Surface sensor_surface(const Sensor& s) const {
+    const double tol = 1e-3;
+    for (std::size_t f = 0; f < 6; ++f) {
+      const FaceGrid& g = grids[f];
+      const double dist = (s.position[0] - g.origin[0]) * g.normal[0] + (s.position[1] - g.origin[1]) * g.normal[1] +
+                          (s.position[2] - g.origin[2]) * g.normal[2];
+      const double along = s.normal[0] * g.normal[0] + s.normal[1] * g.normal[1] + s.normal[2] * g.normal[2];
+      if (std::fabs(dist) > tol || along < 1.0 - 1e-6) continue;
+      if (g.face == Face::ceiling) return Surface::ceiling;
+      if (g.face == Face::floor) return Surface::workplane;
+      return wall_band(s.position[2]);
+    }
+    return Surface::workplane;
+  }
+
+  void check_index(std::size_t index) const {
+    if (index >= scene.luminaires.size()) {
+      throw InputError("luminaire index " + std::to_string(index) + " out of range (the scene has " +
+                       std::to_string(scene.luminaires.size()) + ")");
+    }
+  }
+};
+
+Engine::Engine(Scene scene, const EngineOptions& options) : impl_(std::make_unique<Impl>(std::move(scene), options)) {}
+Engine::~Engine() = default;
+Engine::Engine(Engine&&) noexcept = default;
+Engine& Engine::operator=(Engine&&) noexcept = default;
+
+const Scene& Engine::scene() const { return impl_->scene; }
+std::string Engine::device_name() const { return impl_->runtime.display_name(); }
+std::string Engine::indirect_mode() const { return impl_->mode; }
+std::size_t Engine::texel_count() const { return impl_->direct->texel_count(); }
+KernelBuildInfo Engine::kernel_build() const {
+  const auto& r = impl_->direct->build_report();
+  return {r.source == detail::BuildReport::Source::cache_hit, r.milliseconds};
+}
+
+Results Engine::compute() { return impl_->compute(); }
+
+void Engine::set_luminaire_pose(std::size_t index, const Vec3& position, const Vec3& rotation_deg) {
+  impl_->check_index(index);
+  Scene candidate = impl_->scene;
+  candidate.luminaires[index].position = position;
+  candidate.luminaires[index].rotation_deg = rotation_deg;
+  // The luminaire plane is fixed at engine creation (it defines the bands and the exchange
+  // factors); a moved luminaire must stay above the working plane and inside the room.
+  if (!candidate.luminaire_plane_height) candidate.luminaire_plane_height = impl_->luminaire_plane_height;
+  validate_scene(candidate);
+  impl_->scene.luminaires[index].position = position;
+  impl_->scene.luminaires[index].rotation_deg = rotation_deg;
+  impl_->upload_luminaires();
+}
+
+void Engine::set_luminaire_flux(std::size_t index, std::optional<double> flux_lm, double multiplier) {
+  impl_->check_index(index);
+  Scene candidate = impl_->scene;
+  candidate.luminaires[index].flux_lm = flux_lm;
+  candidate.luminaires[index].multiplier = multiplier;
+  if (!candidate.luminaire_plane_height) candidate.luminaire_plane_height = impl_->luminaire_plane_height;
+  validate_scene(candidate);
+  impl_->scene.luminaires[index].flux_lm = flux_lm;
+  impl_->scene.luminaires[index].multiplier = multiplier;
+  impl_->upload_luminaires();
+}
+
+ScalarBaseline Engine::run_scalar_baseline() {
+  auto& d = *impl_->direct;
+  if (impl_->last_run.direct_lux.size() != d.texel_count()) impl_->compute();
+  const auto t0 = Clock::now();
+  const auto scalar = detail::scalar_direct_lux(d.face_table(), d.device_luminaires(), d.atlas());
+  ScalarBaseline b;
+  b.milliseconds = ms_since(t0);
+  float max = 0;
+  for (float v : scalar) max = std::max(max, v);
+  for (std::size_t i = 0; i < scalar.size(); ++i) {
+    if (scalar[i] <= 0.01f * max) continue;
+    b.max_rel_diff = std::max(b.max_rel_diff, std::fabs(static_cast<double>(impl_->last_run.direct_lux[i]) - scalar[i]) / scalar[i]);
+  }
+  return b;
+}
+
+Results compute_scene(const std::string& scene_path, const EngineOptions& options) {
+  Engine engine(load_scene(scene_path), options);
+  return engine.compute();
+}
+
+}  // namespace luxgrid
