@@ -5,7 +5,12 @@
 #include <algorithm>
 #include <chrono>
 
+#include "host/device_quirks.hpp"
 #include "host/luminaire_frame.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 namespace luxgrid::detail {
 namespace {
@@ -26,8 +31,10 @@ const std::vector<std::string>& direct_program_files() {
   return files;
 }
 
-std::string direct_program_options(bool luminaires_in_constant_memory) {
-  return std::string("-cl-std=CL1.2 -DLG_LUM_SPACE=") + (luminaires_in_constant_memory ? "__constant" : "__global");
+std::string direct_program_options(bool luminaires_in_constant_memory, bool lid_in_image) {
+  std::string o = std::string("-cl-std=CL1.2 -DLG_LUM_SPACE=") + (luminaires_in_constant_memory ? "__constant" : "__global");
+  if (lid_in_image) o += " -DLG_LID_IMAGE";
+  return o;
 }
 
 std::vector<lg_face> make_face_table(const std::array<FaceGrid, k_face_count>& grids, double workplane_height,
@@ -72,32 +79,40 @@ DirectEngine::DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face
     : runtime_(&runtime), faces_(make_face_table(grids, workplane_height, luminaire_plane_height)) {
   for (const auto& g : grids) texel_count_ += g.texel_count();
   luminaire_capacity_ = std::max<std::size_t>(1, luminaire_capacity);
+  near_mark_.assign(texel_count_, 0);
   const std::string device = runtime.display_name();
   try {
     cl::Device& dev = runtime.device();
-    const auto max_w = static_cast<int>(std::min<std::size_t>(dev.getInfo<CL_DEVICE_IMAGE2D_MAX_WIDTH>(), 1 << 15));
-    const auto max_h = static_cast<int>(std::min<std::size_t>(dev.getInfo<CL_DEVICE_IMAGE2D_MAX_HEIGHT>(), 1 << 15));
-    if (!runtime.info().image_support) throw DeviceError(device + " has no image support, which the LID atlas needs");
+    lid_image_ = !image_reads_are_slow(runtime.info());
+    if (lid_image_ && !runtime.info().image_support) lid_image_ = false;
+    int max_w = 1 << 15, max_h = 1 << 15;
+    if (lid_image_) {
+      max_w = static_cast<int>(std::min<std::size_t>(dev.getInfo<CL_DEVICE_IMAGE2D_MAX_WIDTH>(), 1 << 15));
+      max_h = static_cast<int>(std::min<std::size_t>(dev.getInfo<CL_DEVICE_IMAGE2D_MAX_HEIGHT>(), 1 << 15));
+    }
     atlas_ = build_lid_atlas(distributions, max_w, max_h);
 
     // Luminaires go to constant memory when they fit beside the face and LID tables.
     const std::size_t constant_bytes = dev.getInfo<CL_DEVICE_MAX_CONSTANT_BUFFER_SIZE>();
-    const std::size_t needed = luminaire_capacity_ * sizeof(lg_luminaire) + faces_.size() * sizeof(lg_face) +
-                               atlas_.lids.size() * sizeof(lg_lid);
-    luminaires_constant_ = needed + 1024 <= constant_bytes;
-    if (atlas_.lids.size() * sizeof(lg_lid) + faces_.size() * sizeof(lg_face) + 1024 > constant_bytes) {
+    const std::size_t tables = faces_.size() * sizeof(lg_face) + atlas_.lids.size() * sizeof(lg_lid);
+    if (tables + 1024 > constant_bytes) {
       throw InputError("the scene has " + std::to_string(atlas_.lids.size()) +
                        " different photometry files, more than the device's constant memory holds");
     }
-    program_ = runtime.build_program(direct_program_files(), direct_program_options(luminaires_constant_), &build_report_);
-    direct_kernel_ = cl::Kernel(program_, "lg_direct");
+    luminaires_constant_ = tables + luminaire_capacity_ * sizeof(lg_luminaire) + 1024 <= constant_bytes;
+    program_ = runtime.build_program(direct_program_files(), direct_program_options(luminaires_constant_, lid_image_),
+                                     &build_report_);
+    far_kernel_ = cl::Kernel(program_, "lg_direct_far");
+    near_kernel_ = cl::Kernel(program_, "lg_direct_near");
+    flux_kernel_ = cl::Kernel(program_, "lg_flux_partials");
     reduce_kernel_ = cl::Kernel(program_, "lg_reduce_partials");
     sensor_kernel_ = cl::Kernel(program_, "lg_sensors");
 
-    // Work-group size: 256 on CPUs (PoCL's sweet spot, PLATFORM.md), 128 on GPUs; never above
-    // what the kernel allows; a power of two for the slice reduction.
-    const std::size_t kernel_max = direct_kernel_.getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(dev);
-    std::size_t wg = runtime.info().type == "cpu" ? 256 : 128;
+    // A power of two (the slice reduction needs none, but it keeps the groups aligned), never
+    // above what the kernels allow.
+    const std::size_t kernel_max = std::min(far_kernel_.getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(dev),
+                                            flux_kernel_.getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(dev));
+    std::size_t wg = preferred_texel_work_group(runtime.info());
     while (wg > kernel_max && wg > 1) wg /= 2;
     local_size_ = std::max<std::size_t>(wg, 1);
     group_count_ = round_up(std::max<std::size_t>(texel_count_, 1), local_size_) / local_size_;
@@ -107,32 +122,53 @@ DirectEngine::DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face
     lids_buf_ = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, atlas_.lids.size() * sizeof(lg_lid), atlas_.lids.data());
     angles_buf_ = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, atlas_.angles.size() * sizeof(float), atlas_.angles.data());
     luts_buf_ = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, atlas_.luts.size() * sizeof(cl_int), atlas_.luts.data());
-    atlas_image_ = cl::Image2D(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, cl::ImageFormat(CL_R, CL_FLOAT),
-                               static_cast<std::size_t>(atlas_.width), static_cast<std::size_t>(atlas_.height), 0,
-                               atlas_.texels.data());
+    if (lid_image_) {
+      atlas_image_ = cl::Image2D(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, cl::ImageFormat(CL_R, CL_FLOAT),
+                                 static_cast<std::size_t>(atlas_.width), static_cast<std::size_t>(atlas_.height), 0,
+                                 atlas_.texels.data());
+    } else {
+      atlas_buf_ = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, atlas_.texels.size() * sizeof(float),
+                              atlas_.texels.data());
+    }
     luminaires_buf_ = cl::Buffer(ctx, CL_MEM_READ_ONLY, luminaire_capacity_ * sizeof(lg_luminaire));
     direct_buf_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, std::max<std::size_t>(texel_count_, 1) * sizeof(float));
     partial_buf_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, group_count_ * LG_FLUX_CHANNELS * sizeof(float));
     channel_buf_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, LG_FLUX_CHANNELS * sizeof(float));
 
-    direct_kernel_.setArg(0, faces_buf_);
-    direct_kernel_.setArg(1, static_cast<cl_int>(faces_.size()));
-    direct_kernel_.setArg(2, luminaires_buf_);
-    direct_kernel_.setArg(3, static_cast<cl_int>(0));
-    direct_kernel_.setArg(4, lids_buf_);
-    direct_kernel_.setArg(5, atlas_image_);
-    direct_kernel_.setArg(6, angles_buf_);
-    direct_kernel_.setArg(7, luts_buf_);
-    direct_kernel_.setArg(8, static_cast<cl_int>(texel_count_));
-    direct_kernel_.setArg(9, direct_buf_);
-    direct_kernel_.setArg(10, partial_buf_);
-    direct_kernel_.setArg(11, cl::Local((LG_FLUX_CHANNELS * local_size_ + LG_FLUX_CHANNELS * 8) * sizeof(float)));
+    far_kernel_.setArg(0, faces_buf_);
+    far_kernel_.setArg(1, luminaires_buf_);
+    set_lid_args(far_kernel_, 3);
+    far_kernel_.setArg(8, static_cast<cl_int>(texel_count_));
+    far_kernel_.setArg(9, direct_buf_);
+    near_kernel_.setArg(0, faces_buf_);
+    near_kernel_.setArg(1, luminaires_buf_);
+    set_lid_args(near_kernel_, 3);
+    near_kernel_.setArg(10, direct_buf_);
+    flux_kernel_.setArg(0, faces_buf_);
+    flux_kernel_.setArg(1, direct_buf_);
+    flux_kernel_.setArg(2, static_cast<cl_int>(texel_count_));
+    flux_kernel_.setArg(3, partial_buf_);
+    flux_kernel_.setArg(4, cl::Local((LG_FLUX_CHANNELS * local_size_ + LG_FLUX_CHANNELS * 8) * sizeof(float)));
     reduce_kernel_.setArg(0, partial_buf_);
     reduce_kernel_.setArg(1, static_cast<cl_int>(group_count_));
     reduce_kernel_.setArg(2, channel_buf_);
   } catch (const cl::Error& e) {
     rethrow_cl_error(e, device, "setting up the direct stage");
   }
+}
+
+// Arguments first..first+4: lids, the LID table (image or buffer) and its pitch, angles, LUTs.
+void DirectEngine::set_lid_args(cl::Kernel& k, int first) {
+  const auto i = static_cast<cl_uint>(first);
+  k.setArg(i, lids_buf_);
+  if (lid_image_) {
+    k.setArg(i + 1, atlas_image_);
+  } else {
+    k.setArg(i + 1, atlas_buf_);
+  }
+  k.setArg(i + 2, static_cast<cl_int>(atlas_.width));
+  k.setArg(i + 3, angles_buf_);
+  k.setArg(i + 4, luts_buf_);
 }
 
 void DirectEngine::set_luminaires(const std::vector<LuminaireInstance>& luminaires) {
@@ -146,6 +182,45 @@ void DirectEngine::set_luminaires(const std::vector<LuminaireInstance>& luminair
     luminaires_.push_back(make_device_luminaire(l));
   }
   luminaires_dirty_ = true;
+  update_near_texels();
+}
+
+// Lists every texel for which some luminaire is in the near field (s/r >= LG_NEAR_FIELD_RATIO,
+// r to the cell centre). The host test is looser than the kernel's by 1 %, so the list is a
+// superset: a listed texel that is in fact far gets the same centre value from the full rule.
+void DirectEngine::update_near_texels() {
+  near_texels_.clear();
+  const double ratio = LG_NEAR_FIELD_RATIO;
+  for (const lg_luminaire& l : luminaires_) {
+    const double lx = l.position.s[0], ly = l.position.s[1], lz = l.position.s[2];
+    for (const lg_face& f : faces_) {
+      const double s = std::max(f.du, f.dv);
+      const double reach2 = (s / ratio) * (s / ratio) * 1.02;
+      const double ox = lx - f.origin.s[0], oy = ly - f.origin.s[1], oz = lz - f.origin.s[2];
+      const double h = ox * f.normal.s[0] + oy * f.normal.s[1] + oz * f.normal.s[2];
+      if (h <= 0.0 || h * h >= reach2) continue;
+      const double a = ox * f.u_axis.s[0] + oy * f.u_axis.s[1] + oz * f.u_axis.s[2];
+      const double b = ox * f.v_axis.s[0] + oy * f.v_axis.s[1] + oz * f.v_axis.s[2];
+      const double span = std::sqrt(reach2 - h * h);
+      const int iu0 = std::max(0, static_cast<int>(std::floor((a - span) / f.du)) - 1);
+      const int iu1 = std::min(f.nu - 1, static_cast<int>(std::floor((a + span) / f.du)) + 1);
+      const int iv0 = std::max(0, static_cast<int>(std::floor((b - span) / f.dv)) - 1);
+      const int iv1 = std::min(f.nv - 1, static_cast<int>(std::floor((b + span) / f.dv)) + 1);
+      for (int iv = iv0; iv <= iv1; ++iv) {
+        const double dv = (iv + 0.5) * f.dv - b;
+        for (int iu = iu0; iu <= iu1; ++iu) {
+          const double du = (iu + 0.5) * f.du - a;
+          if (du * du + dv * dv + h * h > reach2) continue;
+          const auto t = static_cast<std::size_t>(f.first_texel + iv * f.nu + iu);
+          if (!near_mark_[t]) {
+            near_mark_[t] = 1;
+            near_texels_.push_back(static_cast<cl_int>(t));
+          }
+        }
+      }
+    }
+  }
+  for (cl_int t : near_texels_) near_mark_[static_cast<std::size_t>(t)] = 0;
 }
 
 void DirectEngine::set_sensors(const std::vector<Sensor>& sensors) {
@@ -161,6 +236,11 @@ void DirectEngine::set_sensors(const std::vector<Sensor>& sensors) {
     cl::Context& ctx = runtime_->context();
     sensors_buf_ = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sensors_.size() * sizeof(lg_sensor), sensors_.data());
     sensor_lux_buf_ = cl::Buffer(ctx, CL_MEM_WRITE_ONLY, sensors_.size() * sizeof(float));
+    sensor_kernel_.setArg(0, luminaires_buf_);
+    set_lid_args(sensor_kernel_, 2);
+    sensor_kernel_.setArg(7, sensors_buf_);
+    sensor_kernel_.setArg(8, static_cast<cl_int>(sensors_.size()));
+    sensor_kernel_.setArg(9, sensor_lux_buf_);
   } catch (const cl::Error& e) {
     rethrow_cl_error(e, runtime_->display_name(), "uploading sensors");
   }
@@ -169,27 +249,40 @@ void DirectEngine::set_sensors(const std::vector<Sensor>& sensors) {
 void DirectEngine::run(DirectRun& out, bool read_texels) {
   cl::CommandQueue& q = runtime_->queue();
   try {
-    const auto t0 = std::chrono::steady_clock::now();
-    cl::Event upload, direct, reduce, sensors, read_flux, read_texels_ev, read_sensors;
-    if (luminaires_dirty_ && !luminaires_.empty()) {
-      q.enqueueWriteBuffer(luminaires_buf_, CL_FALSE, 0, luminaires_.size() * sizeof(lg_luminaire), luminaires_.data(),
-                           nullptr, &upload);
+    cl::Event upload, upload_near, far, near, flux, reduce, sensors, read_flux, read_texels_ev, read_sensors;
+    const auto n_lum = static_cast<cl_int>(luminaires_.size());
+    const auto n_near = static_cast<cl_int>(near_texels_.size());
+    if (luminaires_dirty_) {
+      if (!luminaires_.empty()) {
+        q.enqueueWriteBuffer(luminaires_buf_, CL_FALSE, 0, luminaires_.size() * sizeof(lg_luminaire), luminaires_.data(),
+                             nullptr, &upload);
+      }
+      if (n_near > 0) {
+        if (near_texels_.size() > near_capacity_) {
+          near_capacity_ = std::max(near_texels_.size(), 2 * near_capacity_);
+          near_buf_ = cl::Buffer(runtime_->context(), CL_MEM_READ_ONLY, near_capacity_ * sizeof(cl_int));
+        }
+        q.enqueueWriteBuffer(near_buf_, CL_FALSE, 0, near_texels_.size() * sizeof(cl_int), near_texels_.data(), nullptr,
+                             &upload_near);
+      }
       luminaires_dirty_ = false;
     }
-    direct_kernel_.setArg(3, static_cast<cl_int>(luminaires_.size()));
-    q.enqueueNDRangeKernel(direct_kernel_, cl::NullRange, cl::NDRange(group_count_ * local_size_),
-                           cl::NDRange(local_size_), nullptr, &direct);
+    far_kernel_.setArg(2, n_lum);
+    q.enqueueNDRangeKernel(far_kernel_, cl::NullRange, cl::NDRange(group_count_ * local_size_), cl::NDRange(local_size_),
+                           nullptr, &far);
+    if (n_near > 0) {
+      near_kernel_.setArg(2, n_lum);
+      near_kernel_.setArg(8, near_buf_);
+      near_kernel_.setArg(9, n_near);
+      const std::size_t near_local = std::min<std::size_t>(local_size_, 64);
+      q.enqueueNDRangeKernel(near_kernel_, cl::NullRange, cl::NDRange(round_up(near_texels_.size(), near_local)),
+                             cl::NDRange(near_local), nullptr, &near);
+    }
+    q.enqueueNDRangeKernel(flux_kernel_, cl::NullRange, cl::NDRange(group_count_ * local_size_), cl::NDRange(local_size_),
+                           nullptr, &flux);
     q.enqueueNDRangeKernel(reduce_kernel_, cl::NullRange, cl::NDRange(LG_FLUX_CHANNELS), cl::NullRange, nullptr, &reduce);
     if (!sensors_.empty()) {
-      sensor_kernel_.setArg(0, luminaires_buf_);
-      sensor_kernel_.setArg(1, static_cast<cl_int>(luminaires_.size()));
-      sensor_kernel_.setArg(2, lids_buf_);
-      sensor_kernel_.setArg(3, atlas_image_);
-      sensor_kernel_.setArg(4, angles_buf_);
-      sensor_kernel_.setArg(5, luts_buf_);
-      sensor_kernel_.setArg(6, sensors_buf_);
-      sensor_kernel_.setArg(7, static_cast<cl_int>(sensors_.size()));
-      sensor_kernel_.setArg(8, sensor_lux_buf_);
+      sensor_kernel_.setArg(1, n_lum);
       q.enqueueNDRangeKernel(sensor_kernel_, cl::NullRange, cl::NDRange(sensors_.size()), cl::NullRange, nullptr, &sensors);
     }
     std::array<float, LG_FLUX_CHANNELS> channels{};
@@ -205,11 +298,10 @@ void DirectEngine::run(DirectRun& out, bool read_texels) {
       out.sensor_lux.clear();
     }
     q.finish();
-    (void)t0;
     for (std::size_t c = 0; c < LG_FLUX_CHANNELS; ++c) out.channel_flux_lm[c] = channels[c];
-    out.upload_ms = upload() ? event_ms(upload) : 0.0;
-    out.kernel_ms = event_ms(direct);
-    out.reduction_ms = event_ms(reduce);
+    out.upload_ms = (upload() ? event_ms(upload) : 0.0) + (upload_near() ? event_ms(upload_near) : 0.0);
+    out.kernel_ms = event_ms(far) + (near() ? event_ms(near) : 0.0);
+    out.reduction_ms = event_ms(flux) + event_ms(reduce);
     out.sensors_ms = sensors() ? event_ms(sensors) : 0.0;
     out.readback_ms = event_ms(read_flux) + (read_texels ? event_ms(read_texels_ev) : 0.0) +
                       (sensors_.empty() ? 0.0 : event_ms(read_sensors));

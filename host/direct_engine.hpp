@@ -52,6 +52,9 @@ class DirectEngine {
   const BuildReport& build_report() const { return build_report_; }
   std::size_t work_group_size() const { return local_size_; }
   bool luminaires_in_constant_memory() const { return luminaires_constant_; }
+  bool lid_in_image() const { return lid_image_; }
+  /// Texels that the near-field kernel recomputes for the current luminaires.
+  const std::vector<cl_int>& near_texels() const { return near_texels_; }
 
  private:
   ClRuntime* runtime_;
@@ -63,18 +66,25 @@ class DirectEngine {
   std::size_t luminaire_capacity_ = 1;
   bool luminaires_constant_ = true;
   bool luminaires_dirty_ = true;
+  bool lid_image_ = true;
+  std::vector<cl_int> near_texels_;
+  std::vector<unsigned char> near_mark_;
+  std::size_t near_capacity_ = 0;
   std::vector<lg_luminaire> luminaires_;
   std::vector<lg_sensor> sensors_;
   BuildReport build_report_;
   cl::Program program_;
-  cl::Kernel direct_kernel_, reduce_kernel_, sensor_kernel_;
+  cl::Kernel far_kernel_, near_kernel_, flux_kernel_, reduce_kernel_, sensor_kernel_;
   cl::Buffer faces_buf_, lids_buf_, angles_buf_, luts_buf_, luminaires_buf_, direct_buf_, partial_buf_,
-      channel_buf_, sensors_buf_, sensor_lux_buf_;
+      channel_buf_, sensors_buf_, sensor_lux_buf_, near_buf_, atlas_buf_;
   cl::Image2D atlas_image_;
+
+  void update_near_texels();
+  void set_lid_args(cl::Kernel& k, int first);
 };
 
 /// Build options of the engine's program (also used by the cache tests).
-std::string direct_program_options(bool luminaires_in_constant_memory);
+std::string direct_program_options(bool luminaires_in_constant_memory, bool lid_in_image);
 /// The embedded files of the engine's program, in build order.
 const std::vector<std::string>& direct_program_files();
 

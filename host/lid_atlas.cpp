@@ -9,17 +9,31 @@
 namespace luxgrid::detail {
 namespace {
 
-// LUT resolution: at least one cell per smallest interval (so the kernel's search takes at most
-// a step or two), at most 8192 cells per axis.
-constexpr double k_max_lut_cells = 8192.0;
+// LUT resolution: at least one cell per smallest interval, so the kernel's three fixed compares
+// always reach the right interval. 2^20 cells allow steps down to 0.00035 degrees.
+constexpr double k_max_lut_cells = 1048576.0;
+
+// 1 / step when the axis is a uniform grid from 0 (to 1e-9 of a step), else 0.
+float uniform_inv_step(const std::vector<double>& a) {
+  const double step = (a.back() - a.front()) / static_cast<double>(a.size() - 1);
+  if (a.front() != 0.0 || step <= 0.0) return 0.0f;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (std::fabs(a[i] - step * static_cast<double>(i)) > 1e-9 * step) return 0.0f;
+  }
+  return static_cast<float>(1.0 / step);
+}
 
 void add_axis(const std::vector<double>& angles_deg, double range_deg, LidAtlas& atlas, cl_int& angle_offset,
-              cl_int& lut_offset, cl_int& lut_size, cl_float& lut_scale) {
+              cl_int& lut_offset, cl_int& lut_size, cl_float& lut_scale, cl_float& inv_step) {
   const std::size_t n = angles_deg.size();
+  inv_step = uniform_inv_step(angles_deg);
   angle_offset = static_cast<cl_int>(atlas.angles.size());
   double min_step = range_deg;
   for (std::size_t i = 0; i + 1 < n; ++i) min_step = std::min(min_step, angles_deg[i + 1] - angles_deg[i]);
-  const double cells_per_deg = std::min(std::max(1.0 / min_step, 1.0), k_max_lut_cells / range_deg);
+  if (range_deg / min_step > k_max_lut_cells - 2) {
+    throw InputError("an angle step of " + std::to_string(min_step) + " degrees is below the supported 0.00035 degrees");
+  }
+  const double cells_per_deg = std::max(1.0 / min_step, 1.0);
   const auto scale = static_cast<float>(cells_per_deg);
   const int size = static_cast<int>(std::floor(range_deg * cells_per_deg)) + 1;
   std::vector<float> fa(n);
@@ -30,8 +44,7 @@ void add_axis(const std::vector<double>& angles_deg, double range_deg, LidAtlas&
   for (int k = 0; k < size; ++k) {
     const float start = static_cast<float>(k) / scale;
     while (i + 2 < n && fa[i + 1] <= start) ++i;
-    // One interval below the one holding the cell start: the kernel's float k may round up.
-    atlas.luts.push_back(static_cast<cl_int>(i > 0 ? i - 1 : 0));
+    atlas.luts.push_back(static_cast<cl_int>(i));  // the interval holding the cell start
   }
   lut_size = size;
   lut_scale = scale;
@@ -63,8 +76,8 @@ LidAtlas build_lid_atlas(const std::vector<const Photometry*>& distributions, in
     L.atlas_y = shelf_y;
     L.n_c = nc;
     L.n_gamma = ng;
-    add_axis(p->c_deg, 360.0, atlas, L.c_angles, L.c_lut, L.c_lut_size, L.c_lut_scale);
-    add_axis(p->gamma_deg, 180.0, atlas, L.g_angles, L.g_lut, L.g_lut_size, L.g_lut_scale);
+    add_axis(p->c_deg, 360.0, atlas, L.c_angles, L.c_lut, L.c_lut_size, L.c_lut_scale, L.c_inv_step);
+    add_axis(p->gamma_deg, 180.0, atlas, L.g_angles, L.g_lut, L.g_lut_size, L.g_lut_scale, L.g_inv_step);
     atlas.lids.push_back(L);
     shelf_x += nc;
     shelf_h = std::max(shelf_h, ng);
@@ -93,12 +106,20 @@ LidAtlas build_lid_atlas(const std::vector<const Photometry*>& distributions, in
 }
 
 namespace {
-int find_interval(const float* ang, int n, const cl_int* lut, int lut_size, float scale, float a) {
-  int k = static_cast<int>(a * scale);
-  k = std::clamp(k, 0, lut_size - 1);
-  int i = lut[k];
-  while (i < n - 2 && a >= ang[i + 1]) ++i;
-  return i;
+// Mirrors lg_locate in kernels/photometric.h.
+void locate(const float* ang, int n, const cl_int* lut, int lut_size, float scale, float inv_step, float a, int& i,
+            float& t) {
+  if (inv_step > 0.0f) {
+    const float f = a * inv_step;
+    i = std::min(static_cast<int>(f), n - 2);
+    t = std::clamp(f - static_cast<float>(i), 0.0f, 1.0f);
+    return;
+  }
+  i = lut[std::clamp(static_cast<int>(a * scale), 0, lut_size - 1)];
+  i -= (i > 0 && a < ang[i]) ? 1 : 0;
+  i += (i < n - 2 && a >= ang[i + 1]) ? 1 : 0;
+  i += (i < n - 2 && a >= ang[i + 1]) ? 1 : 0;
+  t = std::clamp((a - ang[i]) / (ang[i + 1] - ang[i]), 0.0f, 1.0f);
 }
 }  // namespace
 
@@ -106,10 +127,10 @@ float atlas_intensity(const LidAtlas& atlas, int lid, float c, float gamma) {
   const lg_lid& L = atlas.lids[static_cast<std::size_t>(lid)];
   const float* ca = atlas.angles.data() + L.c_angles;
   const float* ga = atlas.angles.data() + L.g_angles;
-  const int ic = find_interval(ca, L.n_c, atlas.luts.data() + L.c_lut, L.c_lut_size, L.c_lut_scale, c);
-  const int ig = find_interval(ga, L.n_gamma, atlas.luts.data() + L.g_lut, L.g_lut_size, L.g_lut_scale, gamma);
-  const float tc = std::clamp((c - ca[ic]) / (ca[ic + 1] - ca[ic]), 0.0f, 1.0f);
-  const float tg = std::clamp((gamma - ga[ig]) / (ga[ig + 1] - ga[ig]), 0.0f, 1.0f);
+  int ic = 0, ig = 0;
+  float tc = 0.0f, tg = 0.0f;
+  locate(ca, L.n_c, atlas.luts.data() + L.c_lut, L.c_lut_size, L.c_lut_scale, L.c_inv_step, c, ic, tc);
+  locate(ga, L.n_gamma, atlas.luts.data() + L.g_lut, L.g_lut_size, L.g_lut_scale, L.g_inv_step, gamma, ig, tg);
   auto at = [&](int x, int y) {
     return atlas.texels[static_cast<std::size_t>(L.atlas_y + y) * static_cast<std::size_t>(atlas.width) +
                         static_cast<std::size_t>(L.atlas_x + x)];

@@ -87,6 +87,12 @@ typedef struct {
   lg_int g_lut_size;
   lg_float c_lut_scale; /* LUT cells per degree */
   lg_float g_lut_scale;
+  /* Uniform grids (most files) skip the LUT: fractional index = angle * inv_step. 0 when the
+   * axis is irregular. */
+  lg_float c_inv_step;
+  lg_float g_inv_step;
+  lg_int pad0;
+  lg_int pad1;
 } lg_lid;
 
 /* One sensor: a point with its own normal. */

@@ -30,40 +30,60 @@ inline float lg_atan2(float y, float x) {
   return y < 0.0f ? -a : a;
 }
 
-/* First index i of the interval [ang[i], ang[i+1]] that holds `a` (n angles, n >= 2). The LUT
- * cell gives an interval at or below the right one; a few compares finish the search, so the
- * result is exact on any grid. */
-inline int lg_find_interval(__global const float* ang, int n, __global const int* lut, int lut_size, float scale, float a) {
-  int k = (int)(a * scale);
-  k = clamp(k, 0, lut_size - 1);
-  int i = lut[k];
-  while (i < n - 2 && a >= ang[i + 1]) ++i;
-  return i;
+/* Interval i and fraction t of angle `a` on one axis of a distribution. Uniform grids use
+ * the fractional index a / step directly. Irregular ones use the LUT: its cells are no wider
+ * than the smallest interval, so the interval holding the cell start is at most one away from
+ * the right one (or two, when float rounding puts `a` in the neighbouring cell); three fixed
+ * compares finish the search, exact on any grid and without a data-dependent loop (which
+ * would stop CPU drivers from vectorising across work items). */
+inline void lg_locate(__global const float* ang, int n, __global const int* lut, int lut_size, float scale,
+                      float inv_step, float a, int* i_out, float* t_out) {
+  if (inv_step > 0.0f) {
+    const float f = a * inv_step;
+    const int i = min((int)f, n - 2);
+    *i_out = i;
+    *t_out = clamp(f - (float)i, 0.0f, 1.0f);
+    return;
+  }
+  int i = lut[clamp((int)(a * scale), 0, lut_size - 1)];
+  i -= (i > 0 && a < ang[i]) ? 1 : 0;
+  i += (i < n - 2 && a >= ang[i + 1]) ? 1 : 0;
+  i += (i < n - 2 && a >= ang[i + 1]) ? 1 : 0;
+  *i_out = i;
+  *t_out = clamp((a - ang[i]) / (ang[i + 1] - ang[i]), 0.0f, 1.0f);
 }
 
+/* The LID atlas is an image (LG_LID_IMAGE defined, the default on GPUs) or, on devices whose
+ * image reads are slow software paths (PoCL on CPUs, see host/device_quirks.hpp), the same
+ * texels in a plain buffer with row pitch lid_pitch. Either way the four texels are fetched
+ * exactly and blended here, because GPU linear filtering keeps only 8 bits of the fraction. */
+#ifdef LG_LID_IMAGE
+#define LG_LID_TABLE_PARAM __read_only image2d_t lid_table, const int lid_pitch
 __constant sampler_t lg_lid_sampler = CLK_NORMALIZED_COORDS_FALSE | CLK_ADDRESS_CLAMP_TO_EDGE | CLK_FILTER_NEAREST;
+#define LG_LID_FETCH(x, y) read_imagef(lid_table, lg_lid_sampler, (int2)((x), (y))).x
+#else
+#define LG_LID_TABLE_PARAM __global const float* lid_table, const int lid_pitch
+#define LG_LID_FETCH(x, y) lid_table[(y) * lid_pitch + (x)]
+#endif
+#define LG_LID_TABLE_ARGS lid_table, lid_pitch
 
 /* I(C, gamma) in the file's candela (before the luminaire's scale) for a direction given in
- * the luminaire's photometric frame: gamma = 0 along -z, C = 0 along +x, C = 90 along +y.
- * The four atlas texels are fetched with a nearest sampler and blended here, because GPU
- * linear filtering keeps only 8 bits of the fraction. */
-inline float lg_intensity(lg_lid L, __read_only image2d_t atlas, __global const float* angles,
-                          __global const int* luts, float3 dir) {
+ * the luminaire's photometric frame: gamma = 0 along -z, C = 0 along +x, C = 90 along +y. */
+inline float lg_intensity(lg_lid L, LG_LID_TABLE_PARAM, __global const float* angles, __global const int* luts,
+                          float3 dir) {
   const float horizontal = sqrt(dir.x * dir.x + dir.y * dir.y);
   const float gamma = lg_atan2(horizontal, -dir.z) * LG_RAD_TO_DEG;
   float c = lg_atan2(dir.y, dir.x) * LG_RAD_TO_DEG;
   if (c < 0.0f) c += 360.0f;
-  __global const float* ca = angles + L.c_angles;
-  __global const float* ga = angles + L.g_angles;
-  const int ic = lg_find_interval(ca, L.n_c, luts + L.c_lut, L.c_lut_size, L.c_lut_scale, c);
-  const int ig = lg_find_interval(ga, L.n_gamma, luts + L.g_lut, L.g_lut_size, L.g_lut_scale, gamma);
-  const float tc = clamp((c - ca[ic]) / (ca[ic + 1] - ca[ic]), 0.0f, 1.0f);
-  const float tg = clamp((gamma - ga[ig]) / (ga[ig + 1] - ga[ig]), 0.0f, 1.0f);
-  const int2 base = (int2)(L.atlas_x + ic, L.atlas_y + ig);
-  const float i00 = read_imagef(atlas, lg_lid_sampler, base).x;
-  const float i10 = read_imagef(atlas, lg_lid_sampler, base + (int2)(1, 0)).x;
-  const float i01 = read_imagef(atlas, lg_lid_sampler, base + (int2)(0, 1)).x;
-  const float i11 = read_imagef(atlas, lg_lid_sampler, base + (int2)(1, 1)).x;
+  int ic, ig;
+  float tc, tg;
+  lg_locate(angles + L.c_angles, L.n_c, luts + L.c_lut, L.c_lut_size, L.c_lut_scale, L.c_inv_step, c, &ic, &tc);
+  lg_locate(angles + L.g_angles, L.n_gamma, luts + L.g_lut, L.g_lut_size, L.g_lut_scale, L.g_inv_step, gamma, &ig, &tg);
+  const int x = L.atlas_x + ic, y = L.atlas_y + ig;
+  const float i00 = LG_LID_FETCH(x, y);
+  const float i10 = LG_LID_FETCH(x + 1, y);
+  const float i01 = LG_LID_FETCH(x, y + 1);
+  const float i11 = LG_LID_FETCH(x + 1, y + 1);
   const float low = i00 + (i10 - i00) * tc;  /* gamma = ga[ig] */
   const float high = i01 + (i11 - i01) * tc; /* gamma = ga[ig + 1] */
   return low + (high - low) * tg;

@@ -1,7 +1,7 @@
 /* Point illuminance at sensors with arbitrary normals: E = sum I cos(theta) / r^2, with
  * cos(theta) clamped at 0 for a sensor facing away. Same lookup path as the texels. */
 __kernel void lg_sensors(LG_LUM_SPACE const lg_luminaire* lums, const int luminaire_count,
-                         __constant const lg_lid* lids, __read_only image2d_t atlas,
+                         __constant const lg_lid* lids, LG_LID_TABLE_PARAM,
                          __global const float* angles, __global const int* luts,
                          __global const lg_sensor* sensors, const int sensor_count, __global float* sensor_lux) {
   const int i = (int)get_global_id(0);
@@ -16,7 +16,7 @@ __kernel void lg_sensors(LG_LUM_SPACE const lg_luminaire* lums, const int lumina
     const float inv_r = rsqrt(r2);
     const float cos_theta = dot(n, to_lum) * inv_r;
     if (cos_theta <= 0.0f) continue;
-    const float I = lg_intensity(lids[lums[k].lid], atlas, angles, luts, lg_to_local(&lums[k], p));
+    const float I = lg_intensity(lids[lums[k].lid], LG_LID_TABLE_ARGS, angles, luts, lg_to_local(&lums[k], p));
     e += lums[k].position.w * I * cos_theta * inv_r * inv_r;
   }
   sensor_lux[i] = e;

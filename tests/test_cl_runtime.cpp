@@ -171,7 +171,10 @@ TEST_F(ProgramBuild, EmbeddedEngineSourcesBuild) {
   detail::BuildReport report;
   EXPECT_NO_THROW(runtime().build_program({"kernels/luxgrid_types.h", "kernels/photometric.h", "kernels/direct.cl",
                                            "kernels/reduce.cl", "kernels/sensors.cl"},
-                                          "-cl-std=CL1.2 -DLG_LUM_SPACE=__constant", &report));
+                                          "-cl-std=CL1.2 -DLG_LUM_SPACE=__constant -DLG_LID_IMAGE", &report));
+  EXPECT_NO_THROW(runtime().build_program({"kernels/luxgrid_types.h", "kernels/photometric.h", "kernels/direct.cl",
+                                           "kernels/reduce.cl", "kernels/sensors.cl"},
+                                          "-cl-std=CL1.2 -DLG_LUM_SPACE=__global", &report));
 }
 
 }  // namespace

@@ -70,7 +70,7 @@ struct Photometry {
 /// content. Throws InputError "file:line: what is wrong" on malformed input.
 Photometry read_photometry_file(const std::string& path);
 
-/// Parses IES LM-63 text. `file_name` is used in messages; TILT=<file> is resolved relative to
+/// Parses IES LM-63 text. `file_name` is used in messages; `TILT=<file>` is resolved relative to
 /// `base_dir`.
 Photometry parse_ies(std::string_view bytes, const std::string& file_name, const std::string& base_dir);
 

@@ -67,6 +67,7 @@ struct WorkplaneMetrics {
   int nu = 0, nv = 0;
 };
 
+/// Illuminance at one of the scene's sensors (maintained).
 struct SensorResult {
   Sensor sensor;
   double direct_lux = 0.0;
@@ -86,6 +87,8 @@ struct StageTimings {
   double total_ms = 0.0;
 };
 
+/// Everything one Engine::compute() produces: a plain, copyable value that stays valid after
+/// the engine is gone.
 struct Results {
   std::string scene_name;
   std::string device;                ///< "name (platform)"
@@ -105,8 +108,8 @@ struct Results {
   const SurfaceResult& surface(Surface s) const { return surfaces[static_cast<std::size_t>(s)]; }
 };
 
-/// Writes the contract's result files into `outdir` (summary.json, <face>.csv, workplane.csv,
-/// sensors.csv, <face>.exr, <face>.png). Everything is written into a temporary sibling folder
+/// Writes the contract's result files into `outdir` (summary.json, `<face>.csv`, workplane.csv,
+/// sensors.csv, `<face>.exr`, `<face>.png`). Everything is written into a temporary sibling folder
 /// first and renamed into place at the end, so a failure leaves no half-written result set.
 /// Throws RuntimeError when the folder cannot be written.
 void write_results(const Results& results, const std::string& outdir);

@@ -1,5 +1,6 @@
 #pragma once
 /// \file version.hpp
+/// The library's version; the CMake package version (luxgridConfigVersion.cmake) is the same.
 namespace luxgrid {
 inline constexpr int k_version_major = 0;
 inline constexpr int k_version_minor = 1;

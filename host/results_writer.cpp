@@ -1,0 +1,451 @@
+// Writing a result set (contract, "Results in OUTDIR"): summary.json, <face>.csv, sensors.csv,
+// <face>.exr and <face>.png, all into a temporary sibling folder that is renamed into place.
+#include "host/colormap.hpp"
+#include "host/image_legend.hpp"
+
+#include <luxgrid/error.hpp>
+#include <luxgrid/results.hpp>
+
+#include <nlohmann/json.hpp>
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <set>
+#include <stdexcept>
+#include <system_error>
+
+namespace luxgrid {
+
+namespace {
+
+namespace fs = std::filesystem;
+using detail::ColorScale;
+
+/// A failure inside the writer; write_results turns it into RuntimeError naming the folder.
+struct WriteFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Numbers, locale-independent (std::to_chars never looks at the locale).
+
+/// Shortest text that reads back as exactly this float.
+void append_float(std::string& out, float v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+/// Shortest text that reads back as exactly this double.
+void append_double(std::string& out, double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+/// 9 significant digits (coordinates: hides the last-bit noise of origin + (i + 0.5) d).
+void append_coord(std::string& out, double v) {
+  if (v == 0.0) v = 0.0;  // no "-0"
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 9);
+  out.append(buf, r.ptr);
+}
+
+/// CSV field: quoted when it holds a comma, a quote or a line break (quotes doubled).
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"') q += '"';
+    q += c;
+  }
+  return q + '"';
+}
+
+// ---------------------------------------------------------------------------------------------
+// Files.
+
+std::string errno_text(int e) { return std::error_code(e, std::generic_category()).message(); }
+
+/// Buffered text file; flush() and close() throw WriteFailure naming the file.
+class TextFile {
+ public:
+  explicit TextFile(const fs::path& p) : path_(p), out_(p, std::ios::binary | std::ios::trunc) {
+    if (!out_) throw WriteFailure("cannot create '" + p.filename().string() + "': " + errno_text(errno));
+  }
+  std::string& buffer() { return buf_; }
+  void maybe_flush() {
+    if (buf_.size() > (1u << 20)) flush();
+  }
+  void flush() {
+    out_.write(buf_.data(), static_cast<std::streamsize>(buf_.size()));
+    buf_.clear();
+    if (!out_) throw WriteFailure("cannot write '" + path_.filename().string() + "': " + errno_text(errno));
+  }
+  void close() {
+    flush();
+    out_.close();
+    if (!out_) throw WriteFailure("cannot write '" + path_.filename().string() + "': " + errno_text(errno));
+  }
+
+ private:
+  fs::path path_;
+  std::ofstream out_;
+  std::string buf_;
+};
+
+void write_face_csv(const FaceResult& f, const fs::path& p) {
+  TextFile file(p);
+  std::string& b = file.buffer();
+  b += "x,y,z,direct_lux,indirect_lux,lux\n";
+  const FaceGrid& g = f.grid;
+  for (int iv = 0; iv < g.nv; ++iv) {
+    for (int iu = 0; iu < g.nu; ++iu) {
+      const std::size_t i = static_cast<std::size_t>(iv) * static_cast<std::size_t>(g.nu) + static_cast<std::size_t>(iu);
+      const Vec3 c = g.texel_centre(iu, iv);
+      append_coord(b, c[0]);
+      b += ',';
+      append_coord(b, c[1]);
+      b += ',';
+      append_coord(b, c[2]);
+      b += ',';
+      append_float(b, f.direct_lux[i]);
+      b += ',';
+      append_float(b, f.indirect_lux[i]);
+      b += ',';
+      append_float(b, f.total_lux(i));
+      b += '\n';
+    }
+    file.maybe_flush();
+  }
+  file.close();
+}
+
+void write_sensors_csv(const std::vector<SensorResult>& sensors, const fs::path& p) {
+  TextFile file(p);
+  std::string& b = file.buffer();
+  b += "name,x,y,z,nx,ny,nz,direct_lux,indirect_lux,lux\n";
+  for (const SensorResult& s : sensors) {
+    b += csv_field(s.sensor.name);
+    for (double v : s.sensor.position) {
+      b += ',';
+      append_coord(b, v);
+    }
+    for (double v : s.sensor.normal) {
+      b += ',';
+      append_coord(b, v);
+    }
+    for (double v : {s.direct_lux, s.indirect_lux, s.lux()}) {
+      b += ',';
+      append_double(b, v);
+    }
+    b += '\n';
+  }
+  file.close();
+}
+
+void write_oiio(const fs::path& p, const OIIO::ImageSpec& spec, OIIO::TypeDesc type, const void* data) {
+  const std::string name = p.string();
+  auto out = OIIO::ImageOutput::create(name);
+  if (!out) throw WriteFailure("cannot create '" + p.filename().string() + "': " + OIIO::geterror());
+  if (!out->open(name, spec) || !out->write_image(type, data) || !out->close())
+    throw WriteFailure("cannot write '" + p.filename().string() + "': " + out->geterror());
+}
+
+void write_face_exr(const FaceResult& f, const fs::path& p) {
+  const detail::FaceImageLayout l = detail::face_image_layout(f.grid);
+  std::vector<float> pixels(static_cast<std::size_t>(l.width) * static_cast<std::size_t>(l.height));
+  for (int y = 0; y < l.height; ++y)
+    for (int x = 0; x < l.width; ++x)
+      pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(l.width) + static_cast<std::size_t>(x)] =
+          f.total_lux(l.texel_index(x, y));
+  OIIO::ImageSpec spec(l.width, l.height, 1, OIIO::TypeDesc::FLOAT);
+  spec.channelnames = {"Y"};
+  spec.attribute("ImageDescription", std::string("luxgrid ") + std::string(face_name(f.grid.face)) +
+                                         ": total illuminance in lx (maintained)");
+  spec.attribute("luxgrid:face", std::string(face_name(f.grid.face)));
+  spec.attribute("luxgrid:unit", "lx");
+  write_oiio(p, spec, OIIO::TypeDesc::FLOAT, pixels.data());
+}
+
+void write_face_png(const FaceResult& f, const ColorScale& scale, const fs::path& p) {
+  const detail::Canvas canvas = detail::render_face_png(f, scale);
+  OIIO::ImageSpec spec(canvas.width(), canvas.height(), 3, OIIO::TypeDesc::UINT8);
+  write_oiio(p, spec, OIIO::TypeDesc::UINT8, canvas.pixels().data());
+}
+
+// ---------------------------------------------------------------------------------------------
+// summary.json
+
+ColorScale results_color_scale(const Results& r) {
+  double max_lux = 0.0;
+  for (const FaceResult& f : r.faces) {
+    const std::size_t n = std::min(f.direct_lux.size(), f.indirect_lux.size());
+    for (std::size_t i = 0; i < n; ++i) {
+      const double e = f.total_lux(i);
+      if (std::isfinite(e)) max_lux = std::max(max_lux, e);
+    }
+  }
+  return detail::make_color_scale(max_lux);
+}
+
+nlohmann::ordered_json summary_object(const Results& r, const ColorScale& scale) {
+  using json = nlohmann::ordered_json;
+  json j;
+  j["format"] = "luxgrid-results/1";
+  j["scene"] = r.scene_name;
+  j["device"] = r.device;
+  j["indirect"] = r.indirect_mode;
+  json refl = json::object();
+  for (const auto& [k, v] : r.reflectance_used) refl[k] = v;
+  j["reflectance_used"] = refl;
+  j["maintenance_factor"] = r.maintenance_factor;
+
+  json surfaces = json::object();
+  for (Surface s : k_all_surfaces) {
+    const SurfaceResult& x = r.surface(s);
+    surfaces[std::string(surface_name(s))] = {{"area_m2", x.area_m2},       {"direct_flux_lm", x.direct_flux_lm},
+                                              {"total_flux_lm", x.total_flux_lm}, {"direct_lux", x.direct_lux},
+                                              {"indirect_lux", x.indirect_lux},   {"mean_lux", x.mean_lux}};
+  }
+  j["surfaces"] = surfaces;
+
+  const WorkplaneMetrics& w = r.workplane;
+  j["workplane"] = {{"mean_lux", w.mean_lux},           {"min_lux", w.min_lux}, {"max_lux", w.max_lux},
+                    {"uniformity_u0", w.uniformity_u0}, {"diversity_ud", w.diversity_ud}, {"nu", w.nu},
+                    {"nv", w.nv}};
+
+  json faces = json::object();
+  for (Face f : k_all_faces) {
+    const FaceResult& x = r.face(f);
+    faces[std::string(face_name(f))] = {{"mean_lux", x.mean_lux}, {"min_lux", x.min_lux},
+                                        {"max_lux", x.max_lux},   {"nu", x.grid.nu},
+                                        {"nv", x.grid.nv},        {"area_m2", x.grid.area_m2()},
+                                        {"direct_flux_lm", x.direct_flux_lm}};
+  }
+  j["faces"] = faces;
+  j["luminaires"] = {{"count", r.luminaire_count}, {"luminaire_lumens", r.luminaire_lumens}};
+  j["utilance"] = r.utilance;
+
+  json sensors = json::array();
+  for (const SensorResult& s : r.sensors) {
+    sensors.push_back({{"name", s.sensor.name},
+                       {"position", s.sensor.position},
+                       {"normal", s.sensor.normal},
+                       {"direct_lux", s.direct_lux},
+                       {"indirect_lux", s.indirect_lux},
+                       {"lux", s.lux()}});
+  }
+  j["sensors"] = sensors;
+  j["color_scale"] = {{"min_lux", scale.min_lux},
+                      {"max_lux", scale.max_lux},
+                      {"tick_step_lux", scale.tick_step},
+                      {"map", detail::k_colormap_name}};
+  const StageTimings& t = r.timing;
+  j["timing_ms"] = {{"total", t.total_ms},         {"upload", t.upload_ms},   {"direct_kernel", t.direct_kernel_ms},
+                    {"reduction", t.reduction_ms}, {"sensors", t.sensors_ms}, {"readback", t.readback_ms},
+                    {"solve", t.solve_ms},         {"indirect", t.indirect_ms}};
+  return j;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The result folder.
+
+/// Every name a result set may hold; anything else in an existing OUTDIR belongs to the user.
+std::set<std::string> result_file_names() {
+  std::set<std::string> names = {"summary.json", "sensors.csv"};
+  for (Face f : k_all_faces)
+    for (const char* ext : {".csv", ".exr", ".png"}) names.insert(std::string(face_name(f)) + ext);
+  return names;
+}
+
+std::string random_suffix() {
+  static std::mt19937_64 rng{(static_cast<std::uint64_t>(std::random_device{}()) << 32) ^
+                             static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count())};
+  static const char* hex = "0123456789abcdef";
+  std::string s;
+  std::uint64_t v = rng();
+  for (int i = 0; i < 8; ++i, v >>= 4) s += hex[v & 15];
+  return s;
+}
+
+/// A fresh folder parent/(stem + suffix).
+fs::path make_unique_folder(const fs::path& parent, const std::string& stem) {
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const fs::path p = parent / (stem + random_suffix());
+    std::error_code ec;
+    if (fs::create_directory(p, ec)) return p;
+    if (ec) throw WriteFailure("cannot create a temporary folder in '" + parent.string() + "': " + ec.message());
+  }
+  throw WriteFailure("cannot create a temporary folder in '" + parent.string() + "'");
+}
+
+/// A path parent/(stem + suffix) that does not exist yet.
+fs::path unused_name(const fs::path& parent, const std::string& stem) {
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const fs::path p = parent / (stem + random_suffix());
+    std::error_code ec;
+    if (!fs::exists(fs::symlink_status(p, ec))) return p;
+  }
+  throw WriteFailure("cannot find an unused name in '" + parent.string() + "'");
+}
+
+/// Removes a folder tree unless released (the temporary folder on any failure).
+class FolderGuard {
+ public:
+  explicit FolderGuard(fs::path p) : path_(std::move(p)) {}
+  ~FolderGuard() {
+    if (!path_.empty()) {
+      std::error_code ec;
+      fs::remove_all(path_, ec);
+    }
+  }
+  FolderGuard(const FolderGuard&) = delete;
+  FolderGuard& operator=(const FolderGuard&) = delete;
+  void release() { path_.clear(); }
+
+ private:
+  fs::path path_;
+};
+
+/// Moves one file into place, atomically: rename, or across file systems a copy next to the
+/// target renamed over it.
+void move_file(const fs::path& from, const fs::path& to) {
+  std::error_code ec;
+  fs::rename(from, to, ec);
+  if (!ec) return;
+  if (ec != std::errc::cross_device_link) throw WriteFailure("cannot replace '" + to.string() + "': " + ec.message());
+  const fs::path staged = to.parent_path() / ("." + to.filename().string() + ".luxgrid-tmp");
+  fs::copy_file(from, staged, fs::copy_options::overwrite_existing, ec);
+  if (!ec) fs::rename(staged, to, ec);
+  if (ec) {
+    std::error_code ignore;
+    fs::remove(staged, ignore);
+    throw WriteFailure("cannot replace '" + to.string() + "': " + ec.message());
+  }
+}
+
+/// OUTDIR holds foreign entries, is a link or a mount point: replace our files one by one
+/// (each atomically) and remove stale result files of ours that this set does not have.
+void install_file_by_file(const fs::path& tmp, const fs::path& target, const std::vector<std::string>& written) {
+  for (const std::string& name : written) move_file(tmp / name, target / name);
+  const std::set<std::string> now(written.begin(), written.end());
+  for (const std::string& name : result_file_names()) {
+    if (now.count(name)) continue;
+    std::error_code ec;
+    fs::remove(target / name, ec);
+    if (ec) throw WriteFailure("cannot remove the stale '" + (target / name).string() + "': " + ec.message());
+  }
+}
+
+bool holds_only_results(const fs::path& dir) {
+  const std::set<std::string> ours = result_file_names();
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    if (!ours.count(it->path().filename().string()) || !it->is_regular_file()) return false;
+  }
+  return !ec;
+}
+
+void install(const fs::path& tmp, const fs::path& target, const std::vector<std::string>& written) {
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(target, ec);
+  if (!fs::exists(st)) {
+    fs::rename(tmp, target, ec);
+    if (ec) throw WriteFailure("cannot rename the temporary folder into place: " + ec.message());
+    return;
+  }
+  if (fs::is_symlink(st) || !holds_only_results(target)) {
+    // Never move or delete what the user keeps there (think `-o .`).
+    install_file_by_file(tmp, target, written);
+    return;
+  }
+  // An old result set: swap the whole folder.
+  const fs::path old = unused_name(target.parent_path(), target.filename().string() + ".old-");
+  fs::rename(target, old, ec);
+  if (ec) {  // e.g. OUTDIR is a mount point
+    install_file_by_file(tmp, target, written);
+    return;
+  }
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    std::error_code ignore;
+    fs::rename(old, target, ignore);
+    throw WriteFailure("cannot rename the temporary folder into place: " + ec.message());
+  }
+  fs::remove_all(old, ec);  // the new set is in place; a leftover old folder is only untidy
+}
+
+}  // namespace
+
+std::string results_summary_json(const Results& results) {
+  return summary_object(results, results_color_scale(results)).dump(2) + "\n";
+}
+
+void write_results(const Results& results, const std::string& outdir) {
+  const auto fail = [&](const std::string& why) -> RuntimeError {
+    return RuntimeError("cannot write results to '" + outdir + "': " + why);
+  };
+  if (outdir.empty()) throw fail("empty folder name");
+  try {
+    fs::path target = fs::absolute(fs::path(outdir)).lexically_normal();
+    if (!target.has_filename()) target = target.parent_path();  // "out/" -> "out"
+    if (!target.has_filename() || target == target.root_path()) throw WriteFailure("not a folder for results");
+    const fs::path parent = target.parent_path();
+
+    std::error_code ec;
+    fs::create_directories(parent, ec);
+    if (ec) throw WriteFailure("cannot create '" + parent.string() + "': " + ec.message());
+    if (!fs::is_directory(parent, ec)) throw WriteFailure("'" + parent.string() + "' is not a folder");
+    const fs::file_status st = fs::status(target, ec);
+    if (fs::exists(st) && !fs::is_directory(st)) throw WriteFailure("it exists and is not a folder");
+
+    const fs::path tmp = make_unique_folder(parent, target.filename().string() + ".tmp-");
+    FolderGuard guard(tmp);
+    std::vector<std::string> written;
+    const auto add = [&](const std::string& name) {
+      written.push_back(name);
+      return tmp / name;
+    };
+
+    const ColorScale scale = results_color_scale(results);
+    {
+      TextFile summary(add("summary.json"));
+      summary.buffer() = summary_object(results, scale).dump(2) + "\n";
+      summary.close();
+    }
+    for (Face f : k_all_faces) {
+      const FaceResult& fr = results.face(f);
+      const std::size_t n = fr.grid.texel_count();
+      if (fr.direct_lux.size() != n || fr.indirect_lux.size() != n)
+        throw WriteFailure("internal error: " + std::string(face_name(f)) + " holds " +
+                           std::to_string(fr.direct_lux.size()) + " values for " + std::to_string(n) + " texels");
+      const std::string name(face_name(f));
+      write_face_csv(fr, add(name + ".csv"));
+      write_face_exr(fr, add(name + ".exr"));
+      write_face_png(fr, scale, add(name + ".png"));
+    }
+    if (!results.sensors.empty()) write_sensors_csv(results.sensors, add("sensors.csv"));
+
+    const fs::file_status st2 = fs::status(target, ec);
+    if (fs::exists(st2) && !fs::is_directory(st2)) throw WriteFailure("it exists and is not a folder");
+    install(tmp, target, written);
+    if (!fs::exists(tmp)) guard.release();  // renamed into place; otherwise the guard removes it
+  } catch (const WriteFailure& e) {
+    throw fail(e.what());
+  } catch (const fs::filesystem_error& e) {
+    throw fail(e.code().message());
+  } catch (const std::bad_alloc&) {
+    throw fail("out of memory");
+  }
+}
+
+}  // namespace luxgrid

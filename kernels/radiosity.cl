@@ -1,0 +1,265 @@
+/* Radiosity mode, geometry stage (docs/method.md, "Radiosity mode"): the patch-to-patch
+ * exchange matrix G_ij = A_i F_ij of axis-aligned rectangular patches, and the gather operator
+ * from patches to points. Both run once per room geometry; the host caches the results.
+ *
+ * Exchange G_ij (one triangle; the host relies on reciprocity A_i F_ij = A_j F_ji):
+ *   - coplanar patches, or patches that do not face each other: 0;
+ *   - near pairs (gap < LG_RAD_NEAR * size): the exact closed forms of parallel or perpendicular
+ *     rectangles (host/form_factors.cpp, same primitives), in local coordinates so float keeps
+ *     the accuracy. This covers the log singularity of perpendicular patches sharing an edge.
+ *   - other pairs: A_i F_ij = A_i * sum_k w_k F(x_k -> patch j), the analytic differential-area-
+ *     to-polygon form factor (Lambert's formula, exact over patch j) at n x n Gauss-Legendre
+ *     points x_k over patch i; n = 4 below gap LG_RAD_FAR * size, else 2.
+ * The host checks all of this against the double closed forms (tests/test_radiosity.cpp). */
+
+#define LG_RAD_NEAR 1.0f
+#define LG_RAD_FAR 3.0f
+#define LG_RAD_PI 3.14159265358979323846f
+
+/* One axis-aligned patch: the box [lo, hi] with lo[axis] == hi[axis] == the plane coordinate;
+ * `side` is the sign of the normal along `axis` (+1 or -1). Mirrors host/radiosity.hpp. */
+typedef struct {
+  float4 lo;
+  float4 hi;
+  int axis;
+  float side;
+  float area;
+  int pad;
+} lg_rad_patch;
+
+/* One gather point: position and unit normal (w of position: the plane coordinate along
+ * `axis` of the face it lies on, to skip coplanar patches; axis < 0: none). */
+typedef struct {
+  float4 position;
+  float4 normal;
+  int axis;
+  int pad0;
+  int pad1;
+  int pad2;
+} lg_rad_point;
+
+/* atan2 good to about 2e-7 relative: the same reduction and minimax polynomial as
+ * kernels/photometric.h (copied so that this program stands alone). */
+inline float lg_rad_atan_unit(float t) {
+  float base = 0.0f;
+  if (t > 0.41421356237f) {
+    t = (t - 1.0f) / (t + 1.0f);
+    base = 0.78539816340f;
+  }
+  const float z = t * t;
+  const float p = (((8.05374449538e-2f * z - 1.38776856032e-1f) * z + 1.99777106478e-1f) * z - 3.33329491539e-1f) * z * t + t;
+  return base + p;
+}
+
+inline float lg_rad_atan2(float y, float x) {
+  const float ax = fabs(x), ay = fabs(y);
+  const float mx = fmax(ax, ay), mn = fmin(ax, ay);
+  const float t = mx > 0.0f ? mn / mx : 0.0f;
+  float a = lg_rad_atan_unit(t);
+  if (ay > ax) a = 1.57079632679f - a;
+  if (x < 0.0f) a = 3.14159265359f - a;
+  return y < 0.0f ? -a : a;
+}
+
+inline float lg_rad_comp(float4 v, int axis) { return axis == 0 ? v.x : (axis == 1 ? v.y : v.z); }
+
+/* x ln(y) with the limit 0 at x == 0. */
+inline float lg_rad_xlogy(float x, float y) { return x == 0.0f ? 0.0f : x * log(y); }
+/* a atan(b / a) with the limit 0 at a == 0 (a >= 0). */
+inline float lg_rad_aatan(float a, float b) { return a == 0.0f ? 0.0f : a * lg_rad_atan2(b, a); }
+
+/* A_1 F_12 of parallel rectangles [x0,x1]x[y0,y1] (plane 0) and [p0,p1]x[q0,q1] (plane c). */
+inline float lg_rad_parallel(float x0, float x1, float y0, float y1, float p0, float p1, float q0, float q1, float c) {
+  const float c2 = c * c;
+  const float xs[2] = {x0, x1};
+  const float ys[2] = {y0, y1};
+  const float ps[2] = {p0, p1};
+  const float qs[2] = {q0, q1};
+  float sum = 0.0f;
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j)
+      for (int k = 0; k < 2; ++k)
+        for (int l = 0; l < 2; ++l) {
+          const float u = xs[i] - ps[k], v = ys[j] - qs[l];
+          const float su = sqrt(u * u + c2), sv = sqrt(v * v + c2);
+          const float g = u * lg_rad_aatan(sv, u) + v * lg_rad_aatan(su, v) - 0.5f * c2 * log(u * u + v * v + c2);
+          sum += ((i + j + k + l) & 1) ? -g : g;
+        }
+  return sum / (2.0f * LG_RAD_PI);
+}
+
+/* A_1 F_12 of perpendicular rectangles with common direction x: 1 in z = 0 over
+ * [x0,x1] x [y0,y1] (y >= 0), 2 in y = 0 over [p0,p1] x [z0,z1] (z >= 0). */
+inline float lg_rad_perpendicular(float x0, float x1, float y0, float y1, float p0, float p1, float z0, float z1) {
+  const float xs[2] = {x0, x1};
+  const float ys[2] = {y0, y1};
+  const float ps[2] = {p0, p1};
+  const float zs[2] = {z0, z1};
+  float sum = 0.0f;
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j)
+      for (int k = 0; k < 2; ++k)
+        for (int l = 0; l < 2; ++l) {
+          const float w = xs[i] - ps[k];
+          const float d2 = ys[j] * ys[j] + zs[l] * zs[l];
+          const float g = 0.25f * lg_rad_xlogy(w * w - d2, w * w + d2) + w * lg_rad_aatan(sqrt(d2), w);
+          sum += ((i + j + k + l) & 1) ? -g : g;
+        }
+  return sum / (2.0f * LG_RAD_PI);
+}
+
+/* Differential area at p (unit normal n) to the rectangle of patch q (Lambert's formula, the
+ * rectangle clipped to the half-space in front of the element). */
+inline float lg_rad_point_to_patch(float3 p, float3 n, const lg_rad_patch q) {
+  const int a = q.axis, iu = (a + 1) % 3, iv = (a + 2) % 3;
+  float3 c[4];
+  /* corners in order around the rectangle: (u_lo,v_lo) (u_hi,v_lo) (u_hi,v_hi) (u_lo,v_hi) */
+  for (int k = 0; k < 4; ++k) {
+    const int uh = (k == 1 || k == 2), vh = (k >= 2);
+    float3 r = q.lo.xyz;
+    const float uu = lg_rad_comp(uh ? q.hi : q.lo, iu);
+    const float vv = lg_rad_comp(vh ? q.hi : q.lo, iv);
+    if (iu == 0) r.x = uu; else if (iu == 1) r.y = uu; else r.z = uu;
+    if (iv == 0) r.x = vv; else if (iv == 1) r.y = vv; else r.z = vv;
+    c[k] = r - p;
+  }
+  float3 poly[8];
+  int m = 0;
+  for (int k = 0; k < 4; ++k) {
+    const float3 s = c[k], e = c[(k + 1) & 3];
+    const float ds = dot(n, s), de = dot(n, e);
+    if (ds >= 0.0f) poly[m++] = s;
+    if ((ds > 0.0f && de < 0.0f) || (ds < 0.0f && de > 0.0f)) {
+      const float t = ds / (ds - de);
+      poly[m++] = s + t * (e - s);
+    }
+  }
+  if (m < 3) return 0.0f;
+  float sum = 0.0f;
+  for (int k = 0; k < m; ++k) {
+    const float3 s = poly[k], e = poly[(k + 1) % m];
+    const float3 cr = cross(s, e);
+    const float cl = length(cr);
+    if (!(cl > 0.0f)) continue;
+    sum += lg_rad_atan2(cl, dot(s, e)) * dot(n, cr) / cl;
+  }
+  return fabs(sum) / (2.0f * LG_RAD_PI);
+}
+
+inline float3 lg_rad_normal(const lg_rad_patch p) {
+  return (float3)(p.axis == 0 ? p.side : 0.0f, p.axis == 1 ? p.side : 0.0f, p.axis == 2 ? p.side : 0.0f);
+}
+
+/* A_P F_PQ of two patches. */
+inline float lg_rad_exchange_pair(const lg_rad_patch P, const lg_rad_patch Q) {
+  const int pa = P.axis, qa = Q.axis;
+  const float pc = lg_rad_comp(P.lo, pa), qc = lg_rad_comp(Q.lo, qa);
+  /* Facing: each patch lies on the front side of the other's plane. */
+  const float4 pm = 0.5f * (P.lo + P.hi), qm = 0.5f * (Q.lo + Q.hi);
+  const float p_front = Q.side * (lg_rad_comp(pm, qa) - qc);
+  const float q_front = P.side * (lg_rad_comp(qm, pa) - pc);
+  if (!(p_front > 0.0f) || !(q_front > 0.0f)) return 0.0f; /* coplanar or back to back */
+
+  /* Gap between the two rectangles and the larger patch size. */
+  const float3 g3 = fmax(fmax(P.lo.xyz - Q.hi.xyz, Q.lo.xyz - P.hi.xyz), (float3)(0.0f));
+  const float gap = length(g3);
+  const float3 ep = P.hi.xyz - P.lo.xyz, eq = Q.hi.xyz - Q.lo.xyz;
+  const float size = fmax(fmax(fmax(ep.x, ep.y), ep.z), fmax(fmax(eq.x, eq.y), eq.z));
+
+  if (gap < LG_RAD_NEAR * size) {
+    if (pa == qa) {
+      const int iu = (pa + 1) % 3, iv = (pa + 2) % 3;
+      const float u0 = lg_rad_comp(P.lo, iu), v0 = lg_rad_comp(P.lo, iv);
+      return lg_rad_parallel(0.0f, lg_rad_comp(P.hi, iu) - u0, 0.0f, lg_rad_comp(P.hi, iv) - v0,
+                             lg_rad_comp(Q.lo, iu) - u0, lg_rad_comp(Q.hi, iu) - u0, lg_rad_comp(Q.lo, iv) - v0,
+                             lg_rad_comp(Q.hi, iv) - v0, fabs(qc - pc));
+    }
+    /* Perpendicular: common direction ca; P's distances from Q's plane, Q's from P's. */
+    const int ca = 3 - pa - qa;
+    const float a0 = fabs(lg_rad_comp(P.lo, qa) - qc), a1 = fabs(lg_rad_comp(P.hi, qa) - qc);
+    const float b0 = fabs(lg_rad_comp(Q.lo, pa) - pc), b1 = fabs(lg_rad_comp(Q.hi, pa) - pc);
+    const int one_side = (lg_rad_comp(P.lo, qa) - qc) * (lg_rad_comp(P.hi, qa) - qc) >= 0.0f &&
+                         (lg_rad_comp(Q.lo, pa) - pc) * (lg_rad_comp(Q.hi, pa) - pc) >= 0.0f;
+    if (one_side) {
+      const float x0 = lg_rad_comp(P.lo, ca);
+      return lg_rad_perpendicular(0.0f, lg_rad_comp(P.hi, ca) - x0, fmin(a0, a1), fmax(a0, a1),
+                                  lg_rad_comp(Q.lo, ca) - x0, lg_rad_comp(Q.hi, ca) - x0, fmin(b0, b1), fmax(b0, b1));
+    }
+  }
+
+  /* Gauss-Legendre over P, Lambert's formula over Q. */
+  const int iu = (pa + 1) % 3, iv = (pa + 2) % 3;
+  const float u0 = lg_rad_comp(P.lo, iu), u1 = lg_rad_comp(P.hi, iu);
+  const float v0 = lg_rad_comp(P.lo, iv), v1 = lg_rad_comp(P.hi, iv);
+  const float3 n = lg_rad_normal(P);
+  const int order = gap < LG_RAD_FAR * size ? 4 : 2;
+  const float x2[2] = {-0.57735026918962576f, 0.57735026918962576f};
+  const float w2[2] = {0.5f, 0.5f};
+  const float x4[4] = {-0.86113631159405258f, -0.33998104358485626f, 0.33998104358485626f, 0.86113631159405258f};
+  const float w4[4] = {0.5f * 0.34785484513745386f, 0.5f * 0.65214515486254614f, 0.5f * 0.65214515486254614f,
+                       0.5f * 0.34785484513745386f};
+  float sum = 0.0f;
+  for (int a = 0; a < order; ++a) {
+    const float ta = order == 2 ? x2[a] : x4[a];
+    const float wa = order == 2 ? w2[a] : w4[a];
+    const float uu = 0.5f * (u0 + u1) + 0.5f * (u1 - u0) * ta;
+    for (int b = 0; b < order; ++b) {
+      const float tb = order == 2 ? x2[b] : x4[b];
+      const float wb = order == 2 ? w2[b] : w4[b];
+      const float vv = 0.5f * (v0 + v1) + 0.5f * (v1 - v0) * tb;
+      float3 x = P.lo.xyz;
+      if (iu == 0) x.x = uu; else if (iu == 1) x.y = uu; else x.z = uu;
+      if (iv == 0) x.x = vv; else if (iv == 1) x.y = vv; else x.z = vv;
+      sum += wa * wb * lg_rad_point_to_patch(x, n, Q);
+    }
+  }
+  return P.area * sum;
+}
+
+/* G[i * n + j] = G[j * n + i] = A_i F_ij for i < j (the pair is evaluated once, from the side
+ * of the lower index), G[i * n + i] = 0. Global size (>= n, >= n); dimension 0 is j. */
+__kernel void lg_rad_exchange(__global const lg_rad_patch* patches, const int n, __global float* G) {
+  const int j = (int)get_global_id(0);
+  const int i = (int)get_global_id(1);
+  if (i >= n || j >= n || j < i) return;
+  if (j == i) {
+    G[(size_t)i * (size_t)n + (size_t)i] = 0.0f;
+    return;
+  }
+  const float g = lg_rad_exchange_pair(patches[i], patches[j]);
+  G[(size_t)i * (size_t)n + (size_t)j] = g;
+  G[(size_t)j * (size_t)n + (size_t)i] = g;
+}
+
+/* KT[j * n_points + p] = F(point p -> patch j): the gather operator, stored patch-major so that
+ * the per-update product H_p = sum_j KT[j][p] B_j reads contiguously across points. Patches in
+ * the plane of the point's face are skipped (a point sees its own plane edge-on).
+ * Global size (>= n_points, >= n_patches); dimension 0 is the point. */
+__kernel void lg_rad_gather_operator(__global const lg_rad_point* points, const int n_points,
+                                     __global const lg_rad_patch* patches, const int n_patches, __global float* KT) {
+  const int p = (int)get_global_id(0);
+  const int j = (int)get_global_id(1);
+  if (p >= n_points || j >= n_patches) return;
+  const lg_rad_point pt = points[p];
+  const lg_rad_patch q = patches[j];
+  float f = 0.0f;
+  const int coplanar = pt.axis == q.axis && fabs(pt.position.w - lg_rad_comp(q.lo, q.axis)) < 1e-6f;
+  if (!coplanar) f = lg_rad_point_to_patch(pt.position.xyz, pt.normal.xyz, q);
+  KT[(size_t)j * (size_t)n_points + (size_t)p] = f;
+}
+
+/* y[o] = sum_j M[j * n_out + o] x[j], with a compensated (Kahan) sum so that the product is
+ * good to about float epsilon regardless of n_in. */
+__kernel void lg_rad_matvec(__global const float* M, __global const float* x, const int n_out, const int n_in,
+                            __global float* y) {
+  const int o = (int)get_global_id(0);
+  if (o >= n_out) return;
+  float s = 0.0f, comp = 0.0f;
+  for (int j = 0; j < n_in; ++j) {
+    const float t = M[(size_t)j * (size_t)n_out + (size_t)o] * x[j] - comp;
+    const float u = s + t;
+    comp = (u - s) - t;
+    s = u;
+  }
+  y[o] = s;
+}
