@@ -62,19 +62,20 @@ target_compile_definitions(luxgrid PRIVATE
   CL_TARGET_OPENCL_VERSION=120)
 target_link_libraries(luxgrid
   PRIVATE $<BUILD_INTERFACE:luxgrid_warnings> $<BUILD_INTERFACE:luxgrid_sanitize>
-          OpenCL::OpenCL nlohmann_json::nlohmann_json PkgConfig::OIIO Threads::Threads)
+          OpenCL::OpenCL $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> PkgConfig::OIIO Threads::Threads)
 if(TARGET OpenCL::HeadersCpp)
-  target_link_libraries(luxgrid PRIVATE OpenCL::HeadersCpp)
+  target_link_libraries(luxgrid PRIVATE $<BUILD_INTERFACE:OpenCL::HeadersCpp>)
 endif()
 set_target_properties(luxgrid PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(LUXGRID_SANITIZE)
   target_link_libraries(luxgrid PUBLIC $<BUILD_INTERFACE:luxgrid_sanitize>)
 endif()
 
-add_subdirectory(app)
+# The viewer comes before app/: app/CMakeLists.txt links luxgrid_viewer only if the target exists.
 if(LUXGRID_BUILD_VIEWER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/viewer/CMakeLists.txt)
   add_subdirectory(viewer)
 endif()
+add_subdirectory(app)
 if(LUXGRID_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -20,6 +20,7 @@
 
 namespace luxgrid {
 
+/// How an Engine picks its OpenCL device and its indirect method (the CLI's compute options).
 struct EngineOptions {
   std::string device;                   ///< `--device` spec; empty = $LUXGRID_DEVICE or the default rule
   bool direct_only = false;             ///< no interreflections: every indirect figure is 0
@@ -39,9 +40,15 @@ struct KernelBuildInfo {
   double milliseconds = 0.0;
 };
 
+/// Computes one scene on one OpenCL device (see the file comment for the cost of an update
+/// and the thread-safety rules). Every method may throw DeviceError; the setters throw
+/// InputError for an index out of range or a pose/flux the scene rules refuse, and then leave
+/// the engine unchanged.
 class Engine {
  public:
   /// Validates the scene (validate_scene), opens the device and uploads everything.
+  /// Throws InputError for an invalid scene or device spec, RuntimeError when there is no
+  /// OpenCL platform, DeviceError when the kernels do not build (with the build log).
   explicit Engine(Scene scene, const EngineOptions& options = {});
   ~Engine();
   Engine(Engine&&) noexcept;
@@ -49,15 +56,18 @@ class Engine {
   Engine(const Engine&) = delete;
   Engine& operator=(const Engine&) = delete;
 
+  /// The engine's own copy of the scene, with the current luminaire poses and fluxes.
   const Scene& scene() const;
   /// "name (platform)" of the OpenCL device.
   std::string device_name() const;
   /// "basic", "radiosity" or "none" (direct only).
   std::string indirect_mode() const;
+  /// Texels over the six faces and the working plane.
   std::size_t texel_count() const;
   KernelBuildInfo kernel_build() const;
 
-  /// One full update: direct kernel, reductions, solve, readback of every texel.
+  /// One full update: direct kernel, reductions, solve, readback of every texel. The Results
+  /// are a plain value, independent of the engine.
   Results compute();
 
   /// Moves/turns luminaire `index` (validated like the scene file). Cheap: no re-upload of

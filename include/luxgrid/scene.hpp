@@ -16,15 +16,19 @@ namespace luxgrid {
 
 using Vec3 = std::array<double, 3>;
 
+/// How interreflections are computed: the CIE 171 Basic Method (one indirect offset per
+/// surface) or patch-to-patch radiosity (an indirect value per texel).
 enum class IndirectMode { basic, radiosity };
 std::string_view indirect_mode_name(IndirectMode m);  // "basic" / "radiosity"
 
+/// The box [0, length] x [0, width] x [0, height]: origin at a floor corner, z up.
 struct Room {
   double length = 0.0;  ///< along x (m)
   double width = 0.0;   ///< along y (m)
   double height = 0.0;  ///< along z (m)
 };
 
+/// Reflectances of the room's surfaces, each in [0, 1).
 struct Reflectances {
   double ceiling = 0.0;
   std::optional<double> frieze;     ///< defaults to walls
@@ -33,6 +37,7 @@ struct Reflectances {
   std::optional<double> floor;      ///< radiosity mode; defaults to workplane
 };
 
+/// One luminaire: a photometry, a pose and its flux scaling (see luminaire_candela_scale).
 struct LuminaireSpec {
   std::string photometry_path;                    ///< as written in the scene (relative to the scene file)
   std::shared_ptr<const Photometry> photometry;   ///< loaded data (shared between identical paths)
@@ -42,12 +47,15 @@ struct LuminaireSpec {
   double multiplier = 1.0;
 };
 
+/// A named point where luxgrid reports the illuminance on a plane of the given normal.
 struct Sensor {
   std::string name;
   Vec3 position{0.0, 0.0, 0.0};
   Vec3 normal{0.0, 0.0, 1.0};  ///< normalised by the loader
 };
 
+/// A whole scene: what load_scene returns, or what a program builds in code and hands to
+/// Engine (which validates it). Defaults are the contract's. A plain, copyable value.
 struct Scene {
   std::string format = "luxgrid-scene/1";
   std::string name;          ///< defaults to the file stem
