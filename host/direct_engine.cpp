@@ -51,6 +51,7 @@ std::vector<lg_face> make_face_table(const std::array<FaceGrid, k_face_count>& g
     f.dv = static_cast<cl_float>(g.dv);
     f.nu = g.nu;
     f.nv = g.nv;
+    first = (first + LG_TEXEL_ALIGN - 1) / LG_TEXEL_ALIGN * LG_TEXEL_ALIGN;
     f.first_texel = first;
     f.is_wall = is_wall(g.face) ? 1 : 0;
     f.band_low_z = static_cast<cl_float>(workplane_height);
@@ -78,8 +79,11 @@ DirectEngine::DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face
                            const std::vector<const Photometry*>& distributions, std::size_t luminaire_capacity)
     : runtime_(&runtime), faces_(make_face_table(grids, workplane_height, luminaire_plane_height)) {
   for (const auto& g : grids) texel_count_ += g.texel_count();
+  const lg_face& last = faces_.back();
+  slot_count_ = round_up(static_cast<std::size_t>(last.first_texel) + static_cast<std::size_t>(last.nu) * static_cast<std::size_t>(last.nv),
+                         LG_TEXEL_ALIGN);
   luminaire_capacity_ = std::max<std::size_t>(1, luminaire_capacity);
-  near_mark_.assign(texel_count_, 0);
+  near_mark_.assign(slot_count_, 0);
   const std::string device = runtime.display_name();
   try {
     cl::Device& dev = runtime.device();
@@ -102,7 +106,8 @@ DirectEngine::DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face
     luminaires_constant_ = tables + luminaire_capacity_ * sizeof(lg_luminaire) + 1024 <= constant_bytes;
     program_ = runtime.build_program(direct_program_files(), direct_program_options(luminaires_constant_, lid_image_),
                                      &build_report_);
-    far_kernel_ = cl::Kernel(program_, "lg_direct_far");
+    vector_kernel_ = prefers_explicit_vectors(runtime.info());
+    far_kernel_ = cl::Kernel(program_, vector_kernel_ ? "lg_direct_far8" : "lg_direct_far");
     near_kernel_ = cl::Kernel(program_, "lg_direct_near");
     flux_kernel_ = cl::Kernel(program_, "lg_flux_partials");
     reduce_kernel_ = cl::Kernel(program_, "lg_reduce_partials");
@@ -115,7 +120,12 @@ DirectEngine::DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face
     std::size_t wg = preferred_texel_work_group(runtime.info());
     while (wg > kernel_max && wg > 1) wg /= 2;
     local_size_ = std::max<std::size_t>(wg, 1);
-    group_count_ = round_up(std::max<std::size_t>(texel_count_, 1), local_size_) / local_size_;
+    // The flux pass: one work item per 64 slots (LG_FLUX_CHUNK in kernels/direct.cl).
+    flux_items_ = (slot_count_ + 63) / 64;
+    flux_local_ = std::min<std::size_t>(64, local_size_);
+    group_count_ = round_up(flux_items_, flux_local_) / flux_local_;
+    far_items_ = vector_kernel_ ? slot_count_ / LG_TEXEL_ALIGN : slot_count_;
+    far_local_ = std::min(local_size_, vector_kernel_ ? std::size_t{64} : local_size_);
 
     cl::Context& ctx = runtime.context();
     faces_buf_ = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, faces_.size() * sizeof(lg_face), faces_.data());
@@ -131,14 +141,14 @@ DirectEngine::DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face
                               atlas_.texels.data());
     }
     luminaires_buf_ = cl::Buffer(ctx, CL_MEM_READ_ONLY, luminaire_capacity_ * sizeof(lg_luminaire));
-    direct_buf_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, std::max<std::size_t>(texel_count_, 1) * sizeof(float));
+    direct_buf_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, slot_count_ * sizeof(float));
     partial_buf_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, group_count_ * LG_FLUX_CHANNELS * sizeof(float));
     channel_buf_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, LG_FLUX_CHANNELS * sizeof(float));
 
     far_kernel_.setArg(0, faces_buf_);
     far_kernel_.setArg(1, luminaires_buf_);
     set_lid_args(far_kernel_, 3);
-    far_kernel_.setArg(8, static_cast<cl_int>(texel_count_));
+    far_kernel_.setArg(8, static_cast<cl_int>(slot_count_));
     far_kernel_.setArg(9, direct_buf_);
     near_kernel_.setArg(0, faces_buf_);
     near_kernel_.setArg(1, luminaires_buf_);
@@ -146,9 +156,9 @@ DirectEngine::DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face
     near_kernel_.setArg(10, direct_buf_);
     flux_kernel_.setArg(0, faces_buf_);
     flux_kernel_.setArg(1, direct_buf_);
-    flux_kernel_.setArg(2, static_cast<cl_int>(texel_count_));
+    flux_kernel_.setArg(2, static_cast<cl_int>(slot_count_));
     flux_kernel_.setArg(3, partial_buf_);
-    flux_kernel_.setArg(4, cl::Local((LG_FLUX_CHANNELS * local_size_ + LG_FLUX_CHANNELS * 8) * sizeof(float)));
+    flux_kernel_.setArg(4, cl::Local(LG_FLUX_CHANNELS * flux_local_ * sizeof(float)));
     reduce_kernel_.setArg(0, partial_buf_);
     reduce_kernel_.setArg(1, static_cast<cl_int>(group_count_));
     reduce_kernel_.setArg(2, channel_buf_);
@@ -268,8 +278,8 @@ void DirectEngine::run(DirectRun& out, bool read_texels) {
       luminaires_dirty_ = false;
     }
     far_kernel_.setArg(2, n_lum);
-    q.enqueueNDRangeKernel(far_kernel_, cl::NullRange, cl::NDRange(group_count_ * local_size_), cl::NDRange(local_size_),
-                           nullptr, &far);
+    q.enqueueNDRangeKernel(far_kernel_, cl::NullRange, cl::NDRange(round_up(far_items_, far_local_)),
+                           cl::NDRange(far_local_), nullptr, &far);
     if (n_near > 0) {
       near_kernel_.setArg(2, n_lum);
       near_kernel_.setArg(8, near_buf_);
@@ -278,7 +288,7 @@ void DirectEngine::run(DirectRun& out, bool read_texels) {
       q.enqueueNDRangeKernel(near_kernel_, cl::NullRange, cl::NDRange(round_up(near_texels_.size(), near_local)),
                              cl::NDRange(near_local), nullptr, &near);
     }
-    q.enqueueNDRangeKernel(flux_kernel_, cl::NullRange, cl::NDRange(group_count_ * local_size_), cl::NDRange(local_size_),
+    q.enqueueNDRangeKernel(flux_kernel_, cl::NullRange, cl::NDRange(group_count_ * flux_local_), cl::NDRange(flux_local_),
                            nullptr, &flux);
     q.enqueueNDRangeKernel(reduce_kernel_, cl::NullRange, cl::NDRange(LG_FLUX_CHANNELS), cl::NullRange, nullptr, &reduce);
     if (!sensors_.empty()) {
@@ -288,8 +298,8 @@ void DirectEngine::run(DirectRun& out, bool read_texels) {
     std::array<float, LG_FLUX_CHANNELS> channels{};
     q.enqueueReadBuffer(channel_buf_, CL_FALSE, 0, sizeof(channels), channels.data(), nullptr, &read_flux);
     if (read_texels) {
-      out.direct_lux.resize(texel_count_);
-      q.enqueueReadBuffer(direct_buf_, CL_FALSE, 0, texel_count_ * sizeof(float), out.direct_lux.data(), nullptr, &read_texels_ev);
+      slots_.resize(slot_count_);
+      q.enqueueReadBuffer(direct_buf_, CL_FALSE, 0, slot_count_ * sizeof(float), slots_.data(), nullptr, &read_texels_ev);
     }
     if (!sensors_.empty()) {
       out.sensor_lux.resize(sensors_.size());
@@ -299,6 +309,14 @@ void DirectEngine::run(DirectRun& out, bool read_texels) {
     }
     q.finish();
     for (std::size_t c = 0; c < LG_FLUX_CHANNELS; ++c) out.channel_flux_lm[c] = channels[c];
+    if (read_texels) {
+      out.direct_lux.resize(texel_count_);
+      auto dst = out.direct_lux.begin();
+      for (const lg_face& f : faces_) {
+        const auto begin = slots_.begin() + f.first_texel;
+        dst = std::copy(begin, begin + static_cast<std::ptrdiff_t>(f.nu) * f.nv, dst);
+      }
+    }
     out.upload_ms = (upload() ? event_ms(upload) : 0.0) + (upload_near() ? event_ms(upload_near) : 0.0);
     out.kernel_ms = event_ms(far) + (near() ? event_ms(near) : 0.0);
     out.reduction_ms = event_ms(flux) + event_ms(reduce);

@@ -46,6 +46,7 @@ class DirectEngine {
   void run(DirectRun& out, bool read_texels = true);
 
   std::size_t texel_count() const { return texel_count_; }
+  bool uses_vector_kernel() const { return vector_kernel_; }
   const std::vector<lg_face>& face_table() const { return faces_; }
   const LidAtlas& atlas() const { return atlas_; }
   const std::vector<lg_luminaire>& device_luminaires() const { return luminaires_; }
@@ -61,6 +62,13 @@ class DirectEngine {
   std::vector<lg_face> faces_;
   LidAtlas atlas_;
   std::size_t texel_count_ = 0;
+  std::size_t slot_count_ = 0;  // texels plus the padding that aligns each face (LG_TEXEL_ALIGN)
+  std::size_t far_items_ = 0;
+  std::size_t far_local_ = 64;
+  std::size_t flux_items_ = 1;
+  std::size_t flux_local_ = 64;
+  bool vector_kernel_ = false;
+  std::vector<float> slots_;
   std::size_t local_size_ = 64;
   std::size_t group_count_ = 1;
   std::size_t luminaire_capacity_ = 1;

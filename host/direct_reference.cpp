@@ -30,8 +30,9 @@ Real rectangle_solid_angle(Real x0, Real x1, Real y0, Real y1, Real h) {
   return Real(2) * (std::atan2(num, den1) + std::atan2(num, den2));
 }
 
-// Mean illuminance over one cell (kernels/direct.cl, lg_cell_illuminance), for any Real and
-// any intensity lookup `intensity(point)` (direction from the luminaire at `lp`).
+// Mean illuminance over one cell (kernels/direct.cl: lg_far_illuminance or lg_near_illuminance
+// by lg_is_near), for any Real and any intensity lookup `intensity(point)` (direction from the
+// luminaire at `lp`).
 template <class Real, class Intensity>
 Real cell_illuminance(const V3<Real>& lp, const V3<Real>& corner, const V3<Real>& u, const V3<Real>& v,
                       const V3<Real>& n, Real du, Real dv, const Intensity& intensity) {
@@ -44,7 +45,9 @@ Real cell_illuminance(const V3<Real>& lp, const V3<Real>& corner, const V3<Real>
   const Real ratio = static_cast<Real>(LG_NEAR_FIELD_RATIO);
   if (s * s < ratio * ratio * r2) {
     const Real r = std::sqrt(r2);
-    return intensity(centre) * h / (r2 * r);
+    const Real a = d.dot(u), b = d.dot(v);
+    const Real mean = Real(1) + (du * du * (Real(5) * a * a - r2) + dv * dv * (Real(5) * b * b - r2)) / (Real(8) * r2 * r2);
+    return intensity(centre) * h / (r2 * r) * mean;
   }
   const int n_sub = std::min(static_cast<int>(std::ceil(static_cast<Real>(LG_SUBCELLS_PER_RATIO) * s / std::sqrt(r2))),
                              LG_MAX_SUBCELLS);

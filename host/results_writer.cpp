@@ -268,7 +268,7 @@ std::set<std::string> result_file_names() {
 }
 
 std::string random_suffix() {
-  static std::mt19937_64 rng{(static_cast<std::uint64_t>(std::random_device{}()) << 32) ^
+  thread_local std::mt19937_64 rng{(static_cast<std::uint64_t>(std::random_device{}()) << 32) ^
                              static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count())};
   static const char* hex = "0123456789abcdef";
   std::string s;

@@ -26,17 +26,26 @@ typedef cl_int lg_int;
 #define LG_FACE_WORKPLANE 6
 #define LG_FACE_COUNT 7
 
+/* Each face's texels start at a multiple of LG_TEXEL_ALIGN in the flat "slot" index space, so
+ * the vector kernel's 8 lanes always share one face; the slots after a face's last texel are
+ * padding (value 0, no flux). */
+#define LG_TEXEL_ALIGN 8
+
 /* Flux channels of the reduction: one per face, then the two wall bands of the Basic Method
  * (a wall texel gives its flux to the bands by the fraction of its area in each). */
 #define LG_CHANNEL_FRIEZE 7
 #define LG_CHANNEL_WALLS 8
 #define LG_FLUX_CHANNELS 9
 
-/* Near-field rule (docs/direct.md): a texel whose size s (larger side) seen from the source at
- * distance r has s/r >= LG_NEAR_FIELD_RATIO is integrated over its cell: n x n sub-cells with
- * n = min(ceil(LG_SUBCELLS_PER_RATIO * s / r), LG_MAX_SUBCELLS), each weighted by its exact solid
- * angle. Below the ratio the centre value is within 0.1 % of the cell mean (contract). */
-#define LG_NEAR_FIELD_RATIO 0.05f
+/* Near-field rule (docs/direct.md). Let s be the larger side of a cell and r the distance from
+ * the source to the cell centre. Far (s/r < LG_NEAR_FIELD_RATIO) the cell mean is the centre
+ * value I h / r^3 times the second-order correction of the geometric factor over the cell,
+ * 1 + (du^2 (5a^2 - r^2) + dv^2 (5b^2 - r^2)) / (8 r^4), with (a, b) the in-plane offsets of
+ * the centre from the source's foot point: at s/r = 0.1 that is within 2e-5 of the exact mean
+ * for an isotropic source (the plain centre value is 0.5 % off). Near, the cell is cut into
+ * n x n sub-cells with n = min(ceil(LG_SUBCELLS_PER_RATIO * s / r), LG_MAX_SUBCELLS), each
+ * weighted by its exact solid angle. */
+#define LG_NEAR_FIELD_RATIO 0.1f
 #define LG_SUBCELLS_PER_RATIO 12.0f
 #define LG_MAX_SUBCELLS 16
 

@@ -6,10 +6,19 @@
 
 #define LG_RAD_TO_DEG 57.295779513082320876f
 
+/* Force inlining where the compiler is clang-based (PoCL, most vendors): a call left in the
+ * texel loop stops PoCL from vectorising across work items (measured: lg_intensity missed the
+ * inliner's threshold by 3). */
+#if defined(__clang__)
+#define LG_INLINE inline __attribute__((always_inline))
+#else
+#define LG_INLINE inline
+#endif
+
 /* atan on [0, 1]: reduce t > tan(pi/8) with atan(t) = pi/4 + atan((t-1)/(t+1)), then an odd
  * minimax polynomial on [0, tan(pi/8)] (peak relative error about 2e-7). The library atan2 is
  * the hot spot of this kernel on CPU devices (PLATFORM.md), hence our own. */
-inline float lg_atan_unit(float t) {
+LG_INLINE float lg_atan_unit(float t) {
   float base = 0.0f;
   if (t > 0.41421356237f) {
     t = (t - 1.0f) / (t + 1.0f);
@@ -20,7 +29,7 @@ inline float lg_atan_unit(float t) {
   return base + p;
 }
 
-inline float lg_atan2(float y, float x) {
+LG_INLINE float lg_atan2(float y, float x) {
   const float ax = fabs(x), ay = fabs(y);
   const float mx = fmax(ax, ay), mn = fmin(ax, ay);
   const float t = mx > 0.0f ? mn / mx : 0.0f;
@@ -36,7 +45,7 @@ inline float lg_atan2(float y, float x) {
  * the right one (or two, when float rounding puts `a` in the neighbouring cell); three fixed
  * compares finish the search, exact on any grid and without a data-dependent loop (which
  * would stop CPU drivers from vectorising across work items). */
-inline void lg_locate(__global const float* ang, int n, __global const int* lut, int lut_size, float scale,
+LG_INLINE void lg_locate(__global const float* ang, int n, __global const int* lut, int lut_size, float scale,
                       float inv_step, float a, int* i_out, float* t_out) {
   if (inv_step > 0.0f) {
     const float f = a * inv_step;
@@ -69,7 +78,7 @@ __constant sampler_t lg_lid_sampler = CLK_NORMALIZED_COORDS_FALSE | CLK_ADDRESS_
 
 /* I(C, gamma) in the file's candela (before the luminaire's scale) for a direction given in
  * the luminaire's photometric frame: gamma = 0 along -z, C = 0 along +x, C = 90 along +y. */
-inline float lg_intensity(lg_lid L, LG_LID_TABLE_PARAM, __global const float* angles, __global const int* luts,
+LG_INLINE float lg_intensity(lg_lid L, LG_LID_TABLE_PARAM, __global const float* angles, __global const int* luts,
                           float3 dir) {
   const float horizontal = sqrt(dir.x * dir.x + dir.y * dir.y);
   const float gamma = lg_atan2(horizontal, -dir.z) * LG_RAD_TO_DEG;
@@ -89,8 +98,74 @@ inline float lg_intensity(lg_lid L, LG_LID_TABLE_PARAM, __global const float* an
   return low + (high - low) * tg;
 }
 
+/* float8 versions of lg_atan2 and lg_intensity for lg_direct_far8: the same operations, with
+ * select() in place of the branches. */
+LG_INLINE float8 lg_atan2_8(float8 y, float8 x) {
+  const float8 ax = fabs(x), ay = fabs(y);
+  const float8 mx = fmax(ax, ay), mn = fmin(ax, ay);
+  const float8 t0 = select((float8)(0.0f), mn / mx, mx > 0.0f);
+  const int8 big = t0 > 0.41421356237f;
+  const float8 t = select(t0, (t0 - 1.0f) / (t0 + 1.0f), big);
+  const float8 base = select((float8)(0.0f), (float8)(0.78539816340f), big);
+  const float8 z = t * t;
+  const float8 p = (((8.05374449538e-2f * z - 1.38776856032e-1f) * z + 1.99777106478e-1f) * z - 3.33329491539e-1f) * z * t + t;
+  float8 a = base + p;
+  a = select(a, 1.57079632679f - a, ay > ax);
+  a = select(a, 3.14159265359f - a, x < 0.0f);
+  return select(a, -a, y < 0.0f);
+}
+
+LG_INLINE void lg_locate8(__global const float* ang, int n, __global const int* lut, int lut_size, float scale,
+                          float inv_step, float8 a, int8* i_out, float8* t_out) {
+  if (inv_step > 0.0f) { /* the same for every lane: one distribution per luminaire */
+    const float8 f = a * inv_step;
+    const int8 i = min(convert_int8(f), (int8)(n - 2));
+    *i_out = i;
+    *t_out = clamp(f - convert_float8(i), 0.0f, 1.0f);
+    return;
+  }
+  float av[8], tv[8];
+  int iv[8];
+  vstore8(a, 0, av);
+  for (int j = 0; j < 8; ++j) {
+    int i = lut[clamp((int)(av[j] * scale), 0, lut_size - 1)];
+    i -= (i > 0 && av[j] < ang[i]) ? 1 : 0;
+    i += (i < n - 2 && av[j] >= ang[i + 1]) ? 1 : 0;
+    i += (i < n - 2 && av[j] >= ang[i + 1]) ? 1 : 0;
+    iv[j] = i;
+    tv[j] = clamp((av[j] - ang[i]) / (ang[i + 1] - ang[i]), 0.0f, 1.0f);
+  }
+  *i_out = vload8(0, iv);
+  *t_out = vload8(0, tv);
+}
+
+LG_INLINE float8 lg_intensity8(lg_lid L, LG_LID_TABLE_PARAM, __global const float* angles, __global const int* luts,
+                               float8 dx, float8 dy, float8 dz) {
+  const float8 gamma = lg_atan2_8(sqrt(dx * dx + dy * dy), -dz) * LG_RAD_TO_DEG;
+  float8 c = lg_atan2_8(dy, dx) * LG_RAD_TO_DEG;
+  c = select(c, c + 360.0f, c < 0.0f);
+  int8 ic, ig;
+  float8 tc, tg;
+  lg_locate8(angles + L.c_angles, L.n_c, luts + L.c_lut, L.c_lut_size, L.c_lut_scale, L.c_inv_step, c, &ic, &tc);
+  lg_locate8(angles + L.g_angles, L.n_gamma, luts + L.g_lut, L.g_lut_size, L.g_lut_scale, L.g_inv_step, gamma, &ig, &tg);
+  int xv[8], yv[8];
+  vstore8(ic + L.atlas_x, 0, xv);
+  vstore8(ig + L.atlas_y, 0, yv);
+  float v00[8], v10[8], v01[8], v11[8];
+  for (int j = 0; j < 8; ++j) {
+    v00[j] = LG_LID_FETCH(xv[j], yv[j]);
+    v10[j] = LG_LID_FETCH(xv[j] + 1, yv[j]);
+    v01[j] = LG_LID_FETCH(xv[j], yv[j] + 1);
+    v11[j] = LG_LID_FETCH(xv[j] + 1, yv[j] + 1);
+  }
+  const float8 i00 = vload8(0, v00), i10 = vload8(0, v10), i01 = vload8(0, v01), i11 = vload8(0, v11);
+  const float8 low = i00 + (i10 - i00) * tc;
+  const float8 high = i01 + (i11 - i01) * tc;
+  return low + (high - low) * tg;
+}
+
 /* Direction from the luminaire to point p, in the luminaire's photometric frame. */
-inline float3 lg_to_local(LG_LUM_SPACE const lg_luminaire* lum, float3 p) {
+LG_INLINE float3 lg_to_local(LG_LUM_SPACE const lg_luminaire* lum, float3 p) {
   const float3 d = p - lum->position.xyz;
   return (float3)(dot(lum->to_local0.xyz, d), dot(lum->to_local1.xyz, d), dot(lum->to_local2.xyz, d));
 }

@@ -7,9 +7,11 @@
  *   - near pairs (gap < LG_RAD_NEAR * size): the exact closed forms of parallel or perpendicular
  *     rectangles (host/form_factors.cpp, same primitives), in local coordinates so float keeps
  *     the accuracy. This covers the log singularity of perpendicular patches sharing an edge.
- *   - other pairs: A_i F_ij = A_i * sum_k w_k F(x_k -> patch j), the analytic differential-area-
- *     to-polygon form factor (Lambert's formula, exact over patch j) at n x n Gauss-Legendre
- *     points x_k over patch i; n = 4 below gap LG_RAD_FAR * size, else 2.
+ *   - mid pairs (gap < LG_RAD_FAR * size): A_i F_ij = A_i * sum_k w_k F(x_k -> patch j), the
+ *     analytic differential-area-to-polygon form factor (Lambert's formula, exact over patch j)
+ *     at 4 x 4 Gauss-Legendre points x_k over patch i;
+ *   - far pairs: the point-to-point kernel cos cos / (pi r^2) at 2 x 2 Gauss points on each
+ *     patch (no transcendental functions; the kernel is smooth on the scale of the patches).
  * The host checks all of this against the double closed forms (tests/test_radiosity.cpp). */
 
 #define LG_RAD_NEAR 1.0f
@@ -187,12 +189,42 @@ inline float lg_rad_exchange_pair(const lg_rad_patch P, const lg_rad_patch Q) {
     }
   }
 
+  const float3 n = lg_rad_normal(P);
+  if (gap >= LG_RAD_FAR * size) {
+    /* Far: 2x2 Gauss points on each patch, point-to-point kernel cos cos / (pi r^2). */
+    const float3 nq = lg_rad_normal(Q);
+    const int pu = (pa + 1) % 3, pv = (pa + 2) % 3, qu = (qa + 1) % 3, qv = (qa + 2) % 3;
+    float3 xp[4], xq[4];
+    for (int k = 0; k < 4; ++k) {
+      const float tu = (k & 1) ? 0.78867513459481287f : 0.21132486540518713f;
+      const float tv = (k & 2) ? 0.78867513459481287f : 0.21132486540518713f;
+      float3 x = P.lo.xyz, y = Q.lo.xyz;
+      const float xu = lg_rad_comp(P.lo, pu) + tu * (lg_rad_comp(P.hi, pu) - lg_rad_comp(P.lo, pu));
+      const float xv = lg_rad_comp(P.lo, pv) + tv * (lg_rad_comp(P.hi, pv) - lg_rad_comp(P.lo, pv));
+      const float yu = lg_rad_comp(Q.lo, qu) + tu * (lg_rad_comp(Q.hi, qu) - lg_rad_comp(Q.lo, qu));
+      const float yv = lg_rad_comp(Q.lo, qv) + tv * (lg_rad_comp(Q.hi, qv) - lg_rad_comp(Q.lo, qv));
+      if (pu == 0) x.x = xu; else if (pu == 1) x.y = xu; else x.z = xu;
+      if (pv == 0) x.x = xv; else if (pv == 1) x.y = xv; else x.z = xv;
+      if (qu == 0) y.x = yu; else if (qu == 1) y.y = yu; else y.z = yu;
+      if (qv == 0) y.x = yv; else if (qv == 1) y.y = yv; else y.z = yv;
+      xp[k] = x;
+      xq[k] = y;
+    }
+    float sum = 0.0f;
+    for (int a = 0; a < 4; ++a)
+      for (int b = 0; b < 4; ++b) {
+        const float3 d = xq[b] - xp[a];
+        const float r2 = dot(d, d);
+        sum += fmax(dot(n, d), 0.0f) * fmax(-dot(nq, d), 0.0f) / (r2 * r2);
+      }
+    return P.area * Q.area * sum / (16.0f * LG_RAD_PI);
+  }
+
   /* Gauss-Legendre over P, Lambert's formula over Q. */
   const int iu = (pa + 1) % 3, iv = (pa + 2) % 3;
   const float u0 = lg_rad_comp(P.lo, iu), u1 = lg_rad_comp(P.hi, iu);
   const float v0 = lg_rad_comp(P.lo, iv), v1 = lg_rad_comp(P.hi, iv);
-  const float3 n = lg_rad_normal(P);
-  const int order = gap < LG_RAD_FAR * size ? 4 : 2;
+  const int order = 4;
   const float x2[2] = {-0.57735026918962576f, 0.57735026918962576f};
   const float w2[2] = {0.5f, 0.5f};
   const float x4[4] = {-0.86113631159405258f, -0.33998104358485626f, 0.33998104358485626f, 0.86113631159405258f};
@@ -244,22 +276,32 @@ __kernel void lg_rad_gather_operator(__global const lg_rad_point* points, const 
   const lg_rad_patch q = patches[j];
   float f = 0.0f;
   const int coplanar = pt.axis == q.axis && fabs(pt.position.w - lg_rad_comp(q.lo, q.axis)) < 1e-6f;
-  if (!coplanar) f = lg_rad_point_to_patch(pt.position.xyz, pt.normal.xyz, q);
-  KT[(size_t)j * (size_t)n_points + (size_t)p] = f;
-}
-
-/* y[o] = sum_j M[j * n_out + o] x[j], with a compensated (Kahan) sum so that the product is
- * good to about float epsilon regardless of n_in. */
-__kernel void lg_rad_matvec(__global const float* M, __global const float* x, const int n_out, const int n_in,
-                            __global float* y) {
-  const int o = (int)get_global_id(0);
-  if (o >= n_out) return;
-  float s = 0.0f, comp = 0.0f;
-  for (int j = 0; j < n_in; ++j) {
-    const float t = M[(size_t)j * (size_t)n_out + (size_t)o] * x[j] - comp;
-    const float u = s + t;
-    comp = (u - s) - t;
-    s = u;
+  if (!coplanar) {
+    const float3 x = pt.position.xyz, n = pt.normal.xyz;
+    const float3 g3 = fmax(fmax(q.lo.xyz - x, x - q.hi.xyz), (float3)(0.0f));
+    const float3 e = q.hi.xyz - q.lo.xyz;
+    const float size = fmax(fmax(e.x, e.y), e.z);
+    if (dot(g3, g3) >= (LG_RAD_FAR * LG_RAD_FAR) * size * size) {
+      /* Far: 2x2 Gauss points on the patch, cos cos / (pi r^2), clipped to the front. */
+      const float3 nq = lg_rad_normal(q);
+      const int qu = (q.axis + 1) % 3, qv = (q.axis + 2) % 3;
+      float sum = 0.0f;
+      for (int k = 0; k < 4; ++k) {
+        const float tu = (k & 1) ? 0.78867513459481287f : 0.21132486540518713f;
+        const float tv = (k & 2) ? 0.78867513459481287f : 0.21132486540518713f;
+        float3 y = q.lo.xyz;
+        const float yu = lg_rad_comp(q.lo, qu) + tu * (lg_rad_comp(q.hi, qu) - lg_rad_comp(q.lo, qu));
+        const float yv = lg_rad_comp(q.lo, qv) + tv * (lg_rad_comp(q.hi, qv) - lg_rad_comp(q.lo, qv));
+        if (qu == 0) y.x = yu; else if (qu == 1) y.y = yu; else y.z = yu;
+        if (qv == 0) y.x = yv; else if (qv == 1) y.y = yv; else y.z = yv;
+        const float3 d = y - x;
+        const float r2 = dot(d, d);
+        sum += fmax(dot(n, d), 0.0f) * fmax(-dot(nq, d), 0.0f) / (r2 * r2);
+      }
+      f = q.area * sum / (4.0f * LG_RAD_PI);
+    } else {
+      f = lg_rad_point_to_patch(x, n, q);
+    }
   }
-  y[o] = s;
+  KT[(size_t)j * (size_t)n_points + (size_t)p] = f;
 }
