@@ -12,6 +12,7 @@
 #include "host/cl_runtime.hpp"
 #include "host/direct_engine.hpp"
 #include "host/direct_reference.hpp"
+#include "host/radiosity.hpp"  // radiosity mode (issue 9)
 
 namespace luxgrid {
 namespace {
@@ -37,14 +38,15 @@ struct Engine::Impl {
   std::array<double, k_surface_count> reflectance{};
   std::map<std::string, double> reflectance_used;
   detail::DirectRun last_run;
+  // --- radiosity mode (issue 9) ---
+  std::unique_ptr<detail::RadiositySolver> radiosity;
+  detail::RadiosityRun last_radiosity;
+  // --- end radiosity mode ---
 
   Impl(Scene s, const EngineOptions& o) : scene(std::move(s)), options(o), runtime(o.device) {
     validate_scene(scene);
     const IndirectMode m = options.indirect.value_or(scene.indirect);
     mode = options.direct_only ? "none" : std::string(indirect_mode_name(m));
-    if (mode == "radiosity") {
-      throw InputError(scene.name + ": /indirect: the radiosity mode is not available in this build; use \"basic\"");
-    }
     workplane_height = scene.workplane_height;
     luminaire_plane_height = scene.effective_luminaire_plane_height();
     grids = make_face_grids(scene.room, workplane_height, scene.texel_size);
@@ -66,6 +68,19 @@ struct Engine::Impl {
     system = detail::basic_method_system({scene.room.length, scene.room.width, scene.room.height, workplane_height,
                                           luminaire_plane_height});
     resolve_reflectances();
+    // --- radiosity mode (issue 9): geometry stage, once per engine ---
+    if (mode == "radiosity") {
+      const Reflectances& r = scene.reflectance;
+      detail::RadiosityReflectances rr;
+      rr.floor = r.floor ? *r.floor : reflectance[static_cast<std::size_t>(Surface::workplane)];  // contract
+      rr.ceiling = r.ceiling;
+      rr.frieze = reflectance[static_cast<std::size_t>(Surface::frieze)];
+      rr.walls = r.walls;
+      reflectance_used["floor"] = rr.floor;
+      radiosity = std::make_unique<detail::RadiositySolver>(runtime, grids, scene.room, workplane_height,
+                                                            luminaire_plane_height, scene.patch_size, rr, scene.sensors);
+    }
+    // --- end radiosity mode ---
   }
 
   void resolve_reflectances() {
@@ -117,6 +132,7 @@ struct Engine::Impl {
     for (double lm : luminaire_lumens) res.luminaire_lumens += lm;
 
     direct->run(last_run, true);
+    if (mode == "radiosity") return compute_radiosity(t0, std::move(res));  // issue 9
     const auto& ch = last_run.channel_flux_lm;
 
     // Basic Method (paper eqs. 5-11), on initial fluxes.
@@ -211,6 +227,100 @@ struct Engine::Impl {
     res.timing.total_ms = ms_since(t0);
     return res;
   }
+
+  // --- radiosity mode (issue 9): per-texel indirect from the patch solution ---
+  // Contract ("Indirect modes and the floor"): the band figures are the direct and total flux
+  // arriving on each band, straddling wall texels split by area; their lux figures are area
+  // means; utilance = workplane total flux / luminaire lumens (initial).
+  Results compute_radiosity(Clock::time_point t0, Results res) {
+    const auto& ch = last_run.channel_flux_lm;
+    radiosity->run(last_run.direct_lux, last_radiosity);
+    const detail::RadiosityRun& rad = last_radiosity;
+    const double mf = scene.maintenance_factor;
+    std::array<double, k_surface_count> direct_flux = {ch[LG_FACE_CEILING], ch[LG_CHANNEL_FRIEZE], ch[LG_CHANNEL_WALLS],
+                                                       ch[LG_FACE_WORKPLANE]};
+    std::array<double, k_surface_count> indirect_flux{};
+    std::size_t first = 0;
+    for (std::size_t f = 0; f < k_face_count; ++f) {
+      FaceResult& fr = res.faces[f];
+      fr.grid = grids[f];
+      const std::size_t n = fr.grid.texel_count();
+      fr.direct_lux.resize(n);
+      fr.indirect_lux.resize(n);
+      const Face face = fr.grid.face;
+      const double cell = fr.grid.cell_area_m2();
+      double sum = 0, direct_sum = 0, mn = std::numeric_limits<double>::infinity(), mx = 0;
+      for (int iv = 0; iv < fr.grid.nv; ++iv) {
+        const double z0 = fr.grid.origin[2] + iv * fr.grid.dv, z1 = z0 + fr.grid.dv;
+        const double frac_frieze = std::max(0.0, z1 - std::max(z0, luminaire_plane_height)) / fr.grid.dv;
+        const double frac_walls =
+            std::max(0.0, std::min(z1, luminaire_plane_height) - std::max(z0, workplane_height)) / fr.grid.dv;
+        double row_indirect = 0;
+        for (int iu = 0; iu < fr.grid.nu; ++iu) {
+          const std::size_t i = static_cast<std::size_t>(iv) * static_cast<std::size_t>(fr.grid.nu) + static_cast<std::size_t>(iu);
+          const float e = static_cast<float>(mf) * last_run.direct_lux[first + i];
+          const float ie = static_cast<float>(mf) * rad.indirect_lux[first + i];
+          fr.direct_lux[i] = e;
+          fr.indirect_lux[i] = ie;
+          const double total = static_cast<double>(e) + ie;
+          sum += total;
+          direct_sum += e;
+          row_indirect += rad.indirect_lux[first + i];
+          mn = std::min(mn, total);
+          mx = std::max(mx, total);
+        }
+        row_indirect *= cell;  // initial lumens
+        if (face == Face::ceiling) indirect_flux[static_cast<std::size_t>(Surface::ceiling)] += row_indirect;
+        if (face == Face::workplane) indirect_flux[static_cast<std::size_t>(Surface::workplane)] += row_indirect;
+        if (is_wall(face)) {
+          indirect_flux[static_cast<std::size_t>(Surface::frieze)] += frac_frieze * row_indirect;
+          indirect_flux[static_cast<std::size_t>(Surface::walls)] += frac_walls * row_indirect;
+        }
+      }
+      fr.mean_lux = sum / static_cast<double>(n);
+      fr.min_lux = mn;
+      fr.max_lux = mx;
+      fr.direct_flux_lm = direct_sum * cell;
+      first += n;
+    }
+    for (std::size_t j = 0; j < k_surface_count; ++j) {
+      SurfaceResult& s = res.surfaces[j];
+      s.area_m2 = system.area_m2[j];
+      if (s.area_m2 <= 0) continue;  // a zero-area surface stays, with every figure 0
+      s.direct_flux_lm = mf * direct_flux[j];
+      s.total_flux_lm = mf * (direct_flux[j] + indirect_flux[j]);
+      s.direct_lux = s.direct_flux_lm / s.area_m2;
+      s.mean_lux = s.total_flux_lm / s.area_m2;
+      s.indirect_lux = s.mean_lux - s.direct_lux;
+    }
+    const FaceResult& wp = res.face(Face::workplane);
+    res.workplane.mean_lux = wp.mean_lux;
+    res.workplane.min_lux = wp.min_lux;
+    res.workplane.max_lux = wp.max_lux;
+    res.workplane.uniformity_u0 = wp.mean_lux > 0 ? wp.min_lux / wp.mean_lux : 0.0;
+    res.workplane.diversity_ud = wp.max_lux > 0 ? wp.min_lux / wp.max_lux : 0.0;
+    res.workplane.nu = wp.grid.nu;
+    res.workplane.nv = wp.grid.nv;
+    const std::size_t iwp = static_cast<std::size_t>(Surface::workplane);
+    res.utilance = res.luminaire_lumens > 0 ? (direct_flux[iwp] + indirect_flux[iwp]) / res.luminaire_lumens : 0.0;
+    for (std::size_t i = 0; i < scene.sensors.size(); ++i) {
+      SensorResult sr;
+      sr.sensor = scene.sensors[i];
+      sr.direct_lux = mf * last_run.sensor_lux[i];
+      sr.indirect_lux = mf * rad.sensor_indirect_lux[i];
+      res.sensors.push_back(sr);
+    }
+    res.timing.solve_ms = rad.solve.milliseconds;
+    res.timing.indirect_ms = rad.gather_ms;
+    res.timing.upload_ms = last_run.upload_ms;
+    res.timing.direct_kernel_ms = last_run.kernel_ms;
+    res.timing.reduction_ms = last_run.reduction_ms;
+    res.timing.sensors_ms = last_run.sensors_ms;
+    res.timing.readback_ms = last_run.readback_ms;
+    res.timing.total_ms = ms_since(t0);
+    return res;
+  }
+  // --- end radiosity mode ---
 
   // Contract: a sensor on a face (within 1 mm of its plane, normal along the face normal) takes
   // that face's band; any other sensor takes the working plane's offset.

@@ -1,0 +1,176 @@
+// The whole compute path (scene -> kernels -> Basic Method -> Results) against closed forms.
+#include <gtest/gtest.h>
+
+#include <luxgrid/luxgrid.hpp>
+
+#include <cmath>
+#include <memory>
+
+#include "support/device_fixture.hpp"
+
+namespace luxgrid {
+namespace {
+
+constexpr double k_pi = 3.14159265358979323846;
+
+std::shared_ptr<const Photometry> isotropic_lm(double lumens) {
+  const double cd = lumens / (4 * k_pi);
+  return std::make_shared<const Photometry>(photometry_from_table({0.0}, {0.0, 90.0, 180.0}, {cd, cd, cd}, "isotropic"));
+}
+
+// CIE 171:2006 test case 5.8: an empty 4 m cube, an isotropic 10 000 lm point source at its
+// centre, every surface of reflectance rho, the working plane at the floor. Every surface then
+// receives the same indirect illuminance E = rho Phi / (A (1 - rho)) with A = 96 m2 (a uniform
+// enclosure: the interreflected flux Phi rho / (1 - rho) spreads evenly).
+Scene cie_cube(double rho) {
+  Scene s;
+  s.name = "cie171-5.8";
+  s.room = {4.0, 4.0, 4.0};
+  s.workplane_height = 0.0;
+  s.luminaire_plane_height = 2.0;
+  s.reflectance.ceiling = rho;
+  s.reflectance.frieze = rho;
+  s.reflectance.walls = rho;
+  s.reflectance.workplane = rho;
+  s.texel_size = 0.1;
+  LuminaireSpec l;
+  l.photometry_path = "isotropic";
+  l.photometry = isotropic_lm(10000.0);
+  l.position = {2.0, 2.0, 2.0};
+  s.luminaires.push_back(l);
+  return s;
+}
+
+class EnginePath : public test::DeviceTest {};
+
+TEST_F(EnginePath, Cie171Case5_8TableValues) {
+  // CIE 171 Table 20, as printed: rho = 0.05 -> 5.48 lx, rho = 0.95 -> 1979 lx.
+  struct Row {
+    double rho, lux, printed_step;
+  };
+  for (const Row& row : {Row{0.05, 5.48, 0.01}, Row{0.95, 1979.0, 1.0}}) {
+    Engine engine(cie_cube(row.rho));
+    const Results r = engine.compute();
+    for (Surface s : {Surface::ceiling, Surface::frieze, Surface::walls, Surface::workplane}) {
+      EXPECT_NEAR(r.surface(s).indirect_lux, row.lux, 0.5 * row.printed_step) << surface_name(s) << " rho " << row.rho;
+    }
+  }
+}
+
+TEST_F(EnginePath, Cie171Case5_8ClosedFormAcrossReflectances) {
+  for (double rho : {0.1, 0.3, 0.5, 0.7, 0.9, 0.99}) {
+    Engine engine(cie_cube(rho));
+    const Results r = engine.compute();
+    const double expected = rho * 10000.0 / (96.0 * (1.0 - rho));
+    for (Surface s : k_all_surfaces) {
+      EXPECT_NEAR(r.surface(s).indirect_lux, expected, 2e-4 * expected) << surface_name(s) << " rho " << rho;
+    }
+    // Each face receives Phi/6 directly: 10000 / 6 / 16 m2 = 104.17 lx on average.
+    EXPECT_NEAR(r.face(Face::ceiling).direct_flux_lm, 10000.0 / 6.0, 10000.0 / 6.0 * 2e-4);
+    EXPECT_NEAR(r.luminaire_lumens, 10000.0, 1e-6);
+  }
+}
+
+TEST_F(EnginePath, BlackRoomHasNoIndirectAndBandsSumToTheLumens) {
+  Scene s = cie_cube(0.0);
+  s.room = {6.0, 4.0, 3.0};
+  s.workplane_height = 0.85;
+  s.luminaire_plane_height = 2.5;
+  s.luminaires[0].position = {1.7, 2.9, 2.5};
+  Engine engine(s);
+  const Results r = engine.compute();
+  double bands = 0;
+  for (Surface j : k_all_surfaces) {
+    EXPECT_EQ(r.surface(j).indirect_lux, 0.0);
+    EXPECT_EQ(r.surface(j).total_flux_lm, r.surface(j).direct_flux_lm);
+    bands += r.surface(j).direct_flux_lm;
+  }
+  EXPECT_NEAR(bands, 10000.0, 10.0);  // contract identity, 0.1 %
+  double faces = 0;
+  for (std::size_t f = 0; f < 6; ++f) faces += r.faces[f].direct_flux_lm;
+  EXPECT_NEAR(faces, 10000.0, 10.0);
+  for (const auto& f : r.faces)
+    for (float v : f.indirect_lux) EXPECT_EQ(v, 0.0f);
+}
+
+TEST_F(EnginePath, MaintenanceFactorScalesIlluminanceNotUtilance) {
+  Scene s = cie_cube(0.5);
+  const Results full = Engine(s).compute();
+  s.maintenance_factor = 0.8;
+  const Results maintained = Engine(s).compute();
+  EXPECT_NEAR(maintained.workplane.mean_lux, 0.8 * full.workplane.mean_lux, 1e-9 * full.workplane.mean_lux + 1e-4);
+  EXPECT_NEAR(maintained.surface(Surface::walls).total_flux_lm, 0.8 * full.surface(Surface::walls).total_flux_lm, 1e-3);
+  EXPECT_DOUBLE_EQ(maintained.utilance, full.utilance);
+  // Utilance = workplane total flux / lumens (initial): in the uniform cube Phi/6 / (1 - rho).
+  EXPECT_NEAR(full.utilance, (1.0 / 6.0) / (1.0 - 0.5), 2e-4);
+}
+
+TEST_F(EnginePath, DirectOnlyGivesZeroIndirect) {
+  EngineOptions o;
+  o.direct_only = true;
+  Engine engine(cie_cube(0.7), o);
+  const Results r = engine.compute();
+  EXPECT_EQ(r.indirect_mode, "none");
+  for (Surface j : k_all_surfaces) {
+    EXPECT_EQ(r.surface(j).indirect_lux, 0.0);
+    EXPECT_EQ(r.surface(j).mean_lux, r.surface(j).direct_lux);
+  }
+}
+
+TEST_F(EnginePath, ZeroAreaFriezeStaysWithZeroFigures) {
+  Scene s = cie_cube(0.5);
+  s.luminaire_plane_height = 4.0;  // luminaires at ceiling height: no frieze
+  s.luminaires[0].position = {2.0, 2.0, 3.95};
+  const Results r = Engine(s).compute();
+  const SurfaceResult& f = r.surface(Surface::frieze);
+  EXPECT_EQ(f.area_m2, 0.0);
+  EXPECT_EQ(f.direct_flux_lm, 0.0);
+  EXPECT_EQ(f.total_flux_lm, 0.0);
+  EXPECT_EQ(f.indirect_lux, 0.0);
+  // A closed enclosure of uniform rho: the interreflected flux is Phi rho / (1 - rho) in all
+  // (closure of the three remaining surfaces), whatever the split of the direct flux.
+  double interreflected = 0;
+  for (Surface j : k_all_surfaces) interreflected += r.surface(j).indirect_lux * r.surface(j).area_m2;
+  EXPECT_NEAR(interreflected, 10000.0 * 0.5 / 0.5, 10.0);
+}
+
+TEST_F(EnginePath, SensorsTakeTheOffsetOfTheirBand) {
+  Scene s = cie_cube(0.6);
+  s.reflectance.ceiling = 0.8;  // non-uniform, so the bands differ
+  s.reflectance.workplane = 0.2;
+  s.sensors = {{"ceiling", {1.0, 1.0, 4.0}, {0, 0, -1}},
+               {"frieze", {0.0, 1.0, 3.0}, {1, 0, 0}},
+               {"walls", {1.0, 4.0, 1.0}, {0, -1, 0}},
+               {"floor", {3.0, 3.0, 0.0}, {0, 0, 1}},
+               {"air", {2.0, 1.0, 1.0}, {0, 1, 0}}};
+  const Results r = Engine(s).compute();
+  ASSERT_EQ(r.sensors.size(), 5u);
+  EXPECT_EQ(r.sensors[0].indirect_lux, static_cast<float>(r.surface(Surface::ceiling).indirect_lux));
+  EXPECT_EQ(r.sensors[1].indirect_lux, static_cast<float>(r.surface(Surface::frieze).indirect_lux));
+  EXPECT_EQ(r.sensors[2].indirect_lux, static_cast<float>(r.surface(Surface::walls).indirect_lux));
+  EXPECT_EQ(r.sensors[3].indirect_lux, static_cast<float>(r.surface(Surface::workplane).indirect_lux));
+  EXPECT_EQ(r.sensors[4].indirect_lux, static_cast<float>(r.surface(Surface::workplane).indirect_lux));
+  // The floor sensor 2 m below and sqrt(2) m aside: E = I cos^3(gamma) / h^2, tan(gamma) = sqrt(2)/2.
+  const double cd = 10000.0 / (4 * k_pi);
+  const double cos_g = 2.0 / std::sqrt(6.0);
+  EXPECT_NEAR(r.sensors[3].direct_lux, cd * cos_g * cos_g * cos_g / 4.0, 1e-4 * cd / 4.0);
+}
+
+TEST_F(EnginePath, MovingALuminaireIsCheapAndValidated) {
+  Engine engine(cie_cube(0.5));
+  const Results a = engine.compute();
+  engine.set_luminaire_pose(0, {1.0, 3.0, 2.0}, {0, 0, 0});
+  const Results b = engine.compute();
+  EXPECT_NE(a.face(Face::floor).direct_lux[0], b.face(Face::floor).direct_lux[0]);
+  EXPECT_NEAR(b.surface(Surface::workplane).direct_flux_lm + b.surface(Surface::walls).direct_flux_lm +
+                  b.surface(Surface::frieze).direct_flux_lm + b.surface(Surface::ceiling).direct_flux_lm,
+              10000.0, 10.0);
+  EXPECT_THROW(engine.set_luminaire_pose(0, {1.0, 3.0, 4.5}, {0, 0, 0}), InputError);
+  EXPECT_THROW(engine.set_luminaire_pose(3, {1.0, 3.0, 2.0}, {0, 0, 0}), InputError);
+  // A refused update leaves the engine as it was.
+  const Results c = engine.compute();
+  EXPECT_EQ(c.face(Face::floor).direct_lux[0], b.face(Face::floor).direct_lux[0]);
+}
+
+}  // namespace
+}  // namespace luxgrid
