@@ -69,10 +69,10 @@ LG_INLINE void lg_locate(__global const float* ang, int n, __global const int* l
 #ifdef LG_LID_IMAGE
 #define LG_LID_TABLE_PARAM __read_only image2d_t lid_table, const int lid_pitch
 __constant sampler_t lg_lid_sampler = CLK_NORMALIZED_COORDS_FALSE | CLK_ADDRESS_CLAMP_TO_EDGE | CLK_FILTER_NEAREST;
-#define LG_LID_FETCH(x, y) read_imagef(lid_table, lg_lid_sampler, (int2)((x), (y))).x
+#define LG_LID_FETCH(px, py) read_imagef(lid_table, lg_lid_sampler, (int2)((px), (py))).x
 #else
 #define LG_LID_TABLE_PARAM __global const float* lid_table, const int lid_pitch
-#define LG_LID_FETCH(x, y) lid_table[(y) * lid_pitch + (x)]
+#define LG_LID_FETCH(px, py) lid_table[(py) * lid_pitch + (px)]
 #endif
 #define LG_LID_TABLE_ARGS lid_table, lid_pitch
 

@@ -1,0 +1,693 @@
+// Scene loading and validation (contract: interfaces.md, "Scene file (JSON)").
+//
+// Three stages, so that every rule lives in one place:
+//   1. read_scene_json: JSON syntax, duplicate and unknown keys, types, required keys and array
+//      sizes; builds a Scene with the photometry not yet loaded.
+//   2. check_rules: the contract's ranges on a Scene (shared with validate_scene), including the
+//      texel budget, which is checked before anything is allocated or any photometry is read.
+//   3. load_photometry: resolves and reads each distinct photometry file once.
+// Every failure is one InputError line "<file>: <JSON pointer>: <reason>".
+#include <luxgrid/error.hpp>
+#include <luxgrid/scene.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string_view>
+
+#include "host/scene_text.hpp"
+
+namespace luxgrid {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using scene_text::number;
+
+constexpr const char* k_format = "luxgrid-scene/1";
+constexpr std::size_t k_max_luminaires = 100000;
+constexpr std::size_t k_max_sensors = 100000;
+constexpr std::uintmax_t k_max_scene_file_bytes = 64u << 20;
+constexpr double k_min_patch_size_m = 0.01;
+constexpr double k_max_patch_size_m = 2.0;
+
+[[noreturn]] void fail(const std::string& where, const std::string& pointer, const std::string& reason) {
+  throw InputError(scene_text::one_line(where + ": " + pointer + ": " + reason));
+}
+
+std::string index_pointer(const char* array, std::size_t i) { return std::string("/") + array + "/" + std::to_string(i); }
+
+// ---------------------------------------------------------------------------------------------
+// Texel budget
+
+/// Cells along one extent, as make_face_grids counts them (nu = max(1, ceil(a/t - 1e-6)), in
+/// double), but in long double where the double quotient would overflow.
+long double cells_along(double extent, double texel_size) {
+  const double q = extent / texel_size;
+  if (std::isnan(q)) return std::numeric_limits<long double>::infinity();
+  if (std::isfinite(q)) return std::max(1.0L, static_cast<long double>(std::ceil(q - 1e-6)));
+  const long double ql = static_cast<long double>(extent) / static_cast<long double>(texel_size);
+  return std::max(1.0L, std::ceil(ql - 1e-6L));
+}
+
+/// Six faces plus the working plane. Never overflows into a wrong answer: an absurd request
+/// is at worst +inf (x86 long double even keeps counts up to 1e4932 finite for the message).
+long double texel_count_ld(const Room& r, double texel_size) {
+  if (!(texel_size > 0.0)) return std::numeric_limits<long double>::infinity();
+  const long double nl = cells_along(r.length, texel_size), nw = cells_along(r.width, texel_size),
+                    nh = cells_along(r.height, texel_size);
+  return 3.0L * nl * nw + 2.0L * nl * nh + 2.0L * nw * nh;  // floor, ceiling, workplane; 4 walls
+}
+
+bool texels_fit(const Room& r, double texel_size) {
+  return texel_count_ld(r, texel_size) <= static_cast<long double>(k_max_texels);
+}
+
+/// The smallest texel size with 3 significant digits whose grids fit the budget. The count is a
+/// non-increasing step function of the size, so bisection finds the threshold; rounding up to
+/// 3 digits then costs at most 1 % of resolution.
+double suggested_texel_size(const Room& r, double too_small) {
+  double lo = too_small;
+  double hi = std::max({r.length, r.width, r.height});  // every face is one cell: 7 texels
+  while (!texels_fit(r, hi)) hi *= 2.0;
+  for (int i = 0; i < 2000; ++i) {
+    const double mid = std::sqrt(lo) * std::sqrt(hi);  // geometric: sizes span many decades
+    if (!(mid > lo && mid < hi)) break;
+    (texels_fit(r, mid) ? hi : lo) = mid;
+  }
+  const int exponent = static_cast<int>(std::floor(std::log10(hi))) - 2;
+  const double step = std::pow(10.0, exponent);
+  if (!(step > 0.0) || !std::isfinite(step)) return hi;
+  // Decimal text -> double, so that the value printed is exactly the value checked.
+  for (long long digits = std::max(1LL, static_cast<long long>(std::ceil(hi / step)) - 1), end = digits + 10;
+       digits < end; ++digits) {
+    const double candidate = std::strtod((std::to_string(digits) + "e" + std::to_string(exponent)).c_str(), nullptr);
+    if (texels_fit(r, candidate)) return candidate;
+  }
+  return hi;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Rules on a Scene (stage 2)
+
+void check_finite(const std::string& where, const std::string& pointer, double v) {
+  if (!std::isfinite(v)) fail(where, pointer, "must be a finite number (got " + number(v) + ")");
+}
+
+void check_positive(const std::string& where, const std::string& pointer, double v) {
+  check_finite(where, pointer, v);
+  if (!(v > 0.0)) fail(where, pointer, "must be > 0 (got " + number(v) + ")");
+}
+
+void check_reflectance(const std::string& where, const std::string& pointer, double v) {
+  check_finite(where, pointer, v);
+  if (!(v >= 0.0 && v < 1.0)) fail(where, pointer, "must be in [0, 1) (got " + number(v) + ")");
+}
+
+void check_vec3_finite(const std::string& where, const std::string& pointer, const Vec3& v) {
+  static constexpr const char* axis[3] = {"x", "y", "z"};
+  for (int k = 0; k < 3; ++k)
+    if (!std::isfinite(v[k]))
+      fail(where, pointer, std::string("must be finite (") + axis[k] + " = " + number(v[k]) + ")");
+}
+
+/// `strict`: luminaires lie strictly inside the box; sensors may lie on its faces.
+void check_in_room(const std::string& where, const std::string& pointer, const Vec3& p, const Room& room, bool strict) {
+  static constexpr const char* axis[3] = {"x", "y", "z"};
+  static constexpr const char* extent_name[3] = {"length", "width", "height"};
+  const double extent[3] = {room.length, room.width, room.height};
+  for (int k = 0; k < 3; ++k) {
+    const std::string coord = std::string(axis[k]) + " = " + number(p[k]);
+    const std::string bound = std::string(extent_name[k]) + " " + number(extent[k]);
+    if (p[k] < 0.0) fail(where, pointer, "outside the room (" + coord + " < 0)");
+    if (p[k] > extent[k]) fail(where, pointer, "outside the room (" + coord + " > " + bound + ")");
+    if (strict && p[k] == 0.0)
+      fail(where, pointer, "on the room's boundary, must be strictly inside (" + coord + " <= 0)");
+    if (strict && p[k] == extent[k])
+      fail(where, pointer, "on the room's boundary, must be strictly inside (" + coord + " >= " + bound + ")");
+  }
+}
+
+bool usable_as_folder_name(const std::string& name) {
+  if (name.empty() || name == "." || name == "..") return false;
+  return std::none_of(name.begin(), name.end(), [](char c) {
+    const auto u = static_cast<unsigned char>(c);
+    return c == '/' || c == '\\' || u < 0x20 || u == 0x7f;
+  });
+}
+
+/// The flux rescaling needs a positive denominator; only checkable once photometry is loaded.
+void check_photometry(const std::string& where, const LuminaireSpec& l, std::size_t i) {
+  const std::string p = index_pointer("luminaires", i);
+  if (!l.photometry) fail(where, p + "/photometry", "not loaded ('" + l.photometry_path + "')");
+  if (!l.flux_lm) return;
+  if (l.photometry->rated_lumens) {
+    const double rated = *l.photometry->rated_lumens;
+    if (!(rated > 0.0) || !std::isfinite(rated))
+      fail(where, p + "/flux_lm", "cannot rescale: the photometry's rated lamp lumens are " + number(rated));
+  } else {
+    const double total = integrate_flux(*l.photometry).total_lm;
+    if (!(total > 0.0) || !std::isfinite(total))
+      fail(where, p + "/flux_lm", "cannot rescale absolute photometry whose integrated flux is " + number(total) + " lm");
+  }
+}
+
+void check_rules(const Scene& s, const std::string& where, bool photometry_loaded) {
+  if (s.format != k_format)
+    fail(where, "/format", "unsupported format \"" + s.format + "\" (expected \"" + k_format + "\")");
+  // Empty is allowed for scenes built in code (messages then say "scene"); the loader always
+  // sets a name.
+  if (!s.name.empty() && !usable_as_folder_name(s.name))
+    fail(where, "/name", "must be usable as a folder name (not \".\" or \"..\"; no '/', '\\' or control characters)");
+
+  const Room& room = s.room;
+  check_positive(where, "/room/length", room.length);
+  check_positive(where, "/room/width", room.width);
+  check_positive(where, "/room/height", room.height);
+
+  // The budget comes first among the sizes: nothing below allocates per texel, and the caller
+  // allocates grids only after validation.
+  check_positive(where, "/texel_size", s.texel_size);
+  if (!texels_fit(room, s.texel_size)) {
+    fail(where, "/texel_size",
+         number(s.texel_size) + " m asks for " + scene_text::count(texel_count_ld(room, s.texel_size)) +
+             " texels (limit " + std::to_string(k_max_texels) + "); use texel_size >= " +
+             number(suggested_texel_size(room, s.texel_size)));
+  }
+
+  // 0 <= workplane_height < luminaire_plane_height <= room height
+  const double wp = s.workplane_height;
+  check_finite(where, "/workplane_height", wp);
+  if (wp < 0.0) fail(where, "/workplane_height", "must be >= 0 (got " + number(wp) + ")");
+  if (wp >= room.height)
+    fail(where, "/workplane_height",
+         "must be below the room height " + number(room.height) + " (got " + number(wp) + ")");
+  if (s.luminaire_plane_height) {
+    const double lp = *s.luminaire_plane_height;
+    check_finite(where, "/luminaire_plane_height", lp);
+    if (lp > room.height)
+      fail(where, "/luminaire_plane_height",
+           "must be <= the room height " + number(room.height) + " (got " + number(lp) + ")");
+    if (lp <= wp)
+      fail(where, "/luminaire_plane_height",
+           "must be above /workplane_height (" + number(lp) + " <= " + number(wp) + ")");
+  }
+
+  const Reflectances& r = s.reflectance;
+  check_reflectance(where, "/reflectance/ceiling", r.ceiling);
+  if (r.frieze) check_reflectance(where, "/reflectance/frieze", *r.frieze);
+  check_reflectance(where, "/reflectance/walls", r.walls);
+  if (r.workplane) check_reflectance(where, "/reflectance/workplane", *r.workplane);
+  if (r.floor) check_reflectance(where, "/reflectance/floor", *r.floor);
+  if (!r.workplane && !r.floor) fail(where, "/reflectance", "needs workplane or floor (at least one of them)");
+
+  check_finite(where, "/maintenance_factor", s.maintenance_factor);
+  if (!(s.maintenance_factor > 0.0 && s.maintenance_factor <= 1.0))
+    fail(where, "/maintenance_factor", "must be in (0, 1] (got " + number(s.maintenance_factor) + ")");
+
+  if (s.indirect != IndirectMode::basic && s.indirect != IndirectMode::radiosity)
+    fail(where, "/indirect", "must be \"basic\" or \"radiosity\"");
+  check_finite(where, "/patch_size", s.patch_size);
+  if (!(s.patch_size >= k_min_patch_size_m && s.patch_size <= k_max_patch_size_m))
+    fail(where, "/patch_size", "must be in [0.01, 2] m (got " + number(s.patch_size) + ")");
+
+  if (s.luminaires.empty()) fail(where, "/luminaires", "must hold at least one luminaire");
+  if (s.luminaires.size() > k_max_luminaires)
+    fail(where, "/luminaires",
+         std::to_string(s.luminaires.size()) + " luminaires (limit " + std::to_string(k_max_luminaires) + ")");
+  for (std::size_t i = 0; i < s.luminaires.size(); ++i) {
+    const LuminaireSpec& l = s.luminaires[i];
+    const std::string p = index_pointer("luminaires", i);
+    if (l.photometry_path.empty()) fail(where, p + "/photometry", "must not be empty");
+    check_vec3_finite(where, p + "/position", l.position);
+    check_in_room(where, p + "/position", l.position, room, /*strict=*/true);
+    if (l.position[2] <= wp)
+      fail(where, p + "/position",
+           "not above the working plane (z = " + number(l.position[2]) + " <= workplane_height " + number(wp) + ")");
+    check_vec3_finite(where, p + "/rotation_deg", l.rotation_deg);
+    if (l.flux_lm) {
+      check_finite(where, p + "/flux_lm", *l.flux_lm);
+      if (!(*l.flux_lm > 0.0)) fail(where, p + "/flux_lm", "must be > 0 or null (got " + number(*l.flux_lm) + ")");
+    }
+    check_positive(where, p + "/multiplier", l.multiplier);
+    if (photometry_loaded) check_photometry(where, l, i);
+  }
+  if (!s.luminaire_plane_height) {
+    // Unreachable while every luminaire passes the checks above, kept for the stated rule.
+    const double lp = s.effective_luminaire_plane_height();
+    if (!(lp > wp && lp <= room.height))
+      fail(where, "/luminaires",
+           "the mean luminaire height " + number(lp) +
+               " (the default luminaire_plane_height) must be above /workplane_height " + number(wp) +
+               " and at most the room height " + number(room.height));
+  }
+
+  if (s.sensors.size() > k_max_sensors)
+    fail(where, "/sensors", std::to_string(s.sensors.size()) + " sensors (limit " + std::to_string(k_max_sensors) + ")");
+  for (std::size_t i = 0; i < s.sensors.size(); ++i) {
+    const Sensor& sensor = s.sensors[i];
+    const std::string p = index_pointer("sensors", i);
+    check_vec3_finite(where, p + "/position", sensor.position);
+    check_in_room(where, p + "/position", sensor.position, room, /*strict=*/false);
+    check_vec3_finite(where, p + "/normal", sensor.normal);
+    const double len = std::hypot(sensor.normal[0], sensor.normal[1], sensor.normal[2]);
+    if (!(std::abs(len - 1.0) <= 1e-6))
+      fail(where, p + "/normal", "must be a unit vector (length " + number(len) + ")");
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// JSON (stage 1)
+
+int line_of(const std::string& text, std::size_t offset) {
+  offset = std::min(offset, text.size());
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(offset), '\n'));
+}
+
+/// nlohmann's what() is "[json.exception.parse_error.101] parse error at line 3, column 5: REASON".
+std::string parser_reason(const char* what) {
+  const std::string w = what;
+  const auto at = w.find("parse error");
+  const auto colon = w.find(": ", at == std::string::npos ? 0 : at);
+  if (colon != std::string::npos) return w.substr(colon + 2);
+  const auto bracket = w.find("] ");
+  return bracket == std::string::npos ? w : w.substr(bracket + 2);
+}
+
+/// Finds the first duplicate key (nlohmann keeps the last one silently, which would hide a
+/// mistaken edit). A SAX pass of its own: nlohmann's DOM callback parser is quadratic in the
+/// length of an array, this is linear.
+class DuplicateKeyFinder : public nlohmann::json_sax<json> {
+ public:
+  /// The pointer of the first duplicate key, or empty.
+  const std::string& duplicate() const { return duplicate_; }
+
+  bool null() override { return element(); }
+  bool boolean(bool) override { return element(); }
+  bool number_integer(number_integer_t) override { return element(); }
+  bool number_unsigned(number_unsigned_t) override { return element(); }
+  bool number_float(number_float_t, const string_t&) override { return element(); }
+  bool string(string_t&) override { return element(); }
+  bool binary(binary_t&) override { return element(); }
+  bool start_object(std::size_t) override {
+    stack_.push_back(Frame{});
+    return true;
+  }
+  bool key(string_t& k) override {
+    Frame& top = stack_.back();
+    top.key = k;
+    if (top.keys.insert(k).second) return true;
+    duplicate_ = pointer();
+    return false;
+  }
+  bool end_object() override { return end_container(); }
+  bool start_array(std::size_t) override {
+    stack_.push_back(Frame{true, 0, {}, {}});
+    return true;
+  }
+  bool end_array() override { return end_container(); }
+  bool parse_error(std::size_t, const std::string&, const json::exception&) override { return false; }
+
+ private:
+  struct Frame {
+    bool is_array = false;
+    std::size_t index = 0;
+    std::string key;
+    std::set<std::string> keys;
+  };
+  bool element() {
+    if (!stack_.empty() && stack_.back().is_array) ++stack_.back().index;
+    return true;
+  }
+  bool end_container() {
+    stack_.pop_back();
+    return element();
+  }
+  std::string pointer() const {
+    std::string p;
+    for (const Frame& f : stack_) p += "/" + (f.is_array ? std::to_string(f.index) : scene_text::pointer_token(f.key));
+    return p;
+  }
+  std::vector<Frame> stack_;
+  std::string duplicate_;
+};
+
+json parse_json(const std::string& text, const std::string& where) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    // e.byte is the 1-based offset of the last character read; at the end of the input, name
+    // the last line that holds something.
+    std::size_t offset = e.byte > 0 ? e.byte - 1 : 0;
+    if (offset >= text.size()) {
+      const auto last = text.find_last_not_of(" \t\r\n");
+      offset = last == std::string::npos ? 0 : last;
+    }
+    throw InputError(scene_text::one_line(
+        where + ":" + std::to_string(line_of(text, offset)) + ": invalid JSON: " + parser_reason(e.what()), true));
+  } catch (const json::exception& e) {
+    // Number overflow ("number overflow parsing '1e400'") carries no offset: find the literal.
+    std::string reason = parser_reason(e.what());
+    const auto q1 = reason.find('\''), q2 = reason.rfind('\'');
+    std::string location = where;
+    if (q1 != std::string::npos && q2 > q1 + 1) {
+      const auto found = text.find(reason.substr(q1 + 1, q2 - q1 - 1));
+      if (found != std::string::npos) location += ":" + std::to_string(line_of(text, found));
+    }
+    throw InputError(scene_text::one_line(location + ": invalid JSON: " + reason, true));
+  }
+  DuplicateKeyFinder finder;
+  json::sax_parse(text, &finder);
+  if (!finder.duplicate().empty()) fail(where, finder.duplicate(), "duplicate key");
+  return doc;
+}
+
+/// Reads typed values with messages that name the pointer.
+class JsonReader {
+ public:
+  explicit JsonReader(const std::string& where) : where_(where) {}
+
+  /// `j` must be an object whose keys are all in `allowed`.
+  void object(const json& j, const std::string& pointer, std::initializer_list<std::string_view> allowed) const {
+    if (!j.is_object()) fail(where_, pointer, std::string("expected an object, got ") + j.type_name());
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      if (std::find(allowed.begin(), allowed.end(), it.key()) != allowed.end()) continue;
+      std::string expected;
+      for (std::string_view a : allowed) expected += (expected.empty() ? "" : ", ") + std::string(a);
+      fail(where_, pointer + "/" + scene_text::pointer_token(it.key()), "unknown key (expected one of " + expected + ")");
+    }
+  }
+
+  const json& required(const json& obj, const std::string& pointer, const char* key) const {
+    const auto it = obj.find(key);
+    if (it == obj.end()) fail(where_, pointer + "/" + key, "required key is missing");
+    return *it;
+  }
+
+  double number(const json& v, const std::string& pointer) const {
+    if (!v.is_number()) fail(where_, pointer, std::string("expected a number, got ") + v.type_name());
+    return v.get<double>();
+  }
+
+  std::string string(const json& v, const std::string& pointer) const {
+    if (!v.is_string()) fail(where_, pointer, std::string("expected a string, got ") + v.type_name());
+    return v.get<std::string>();
+  }
+
+  Vec3 vec3(const json& v, const std::string& pointer) const {
+    if (!v.is_array()) fail(where_, pointer, std::string("expected an array of 3 numbers, got ") + v.type_name());
+    if (v.size() != 3)
+      fail(where_, pointer, "expected an array of 3 numbers, got an array of " + std::to_string(v.size()));
+    return {number(v[0], pointer + "/0"), number(v[1], pointer + "/1"), number(v[2], pointer + "/2")};
+  }
+
+  /// Sets `out` when `key` is present.
+  void number_if(const json& obj, const std::string& pointer, const char* key, double& out) const {
+    if (const auto it = obj.find(key); it != obj.end()) out = number(*it, pointer + "/" + key);
+  }
+  /// Absent or null leaves `out` empty.
+  void optional_number(const json& obj, const std::string& pointer, const char* key, std::optional<double>& out) const {
+    const auto it = obj.find(key);
+    if (it == obj.end() || it->is_null()) {
+      out.reset();
+      return;
+    }
+    if (!it->is_number())
+      fail(where_, pointer + "/" + key, std::string("expected a number or null, got ") + it->type_name());
+    out = it->get<double>();
+  }
+
+  /// Checks the size before anything iterates over it.
+  const json& array(const json& v, const std::string& pointer, std::size_t limit, const char* what) const {
+    if (!v.is_array()) fail(where_, pointer, std::string("expected an array, got ") + v.type_name());
+    if (v.size() > limit)
+      fail(where_, pointer, std::to_string(v.size()) + " " + what + " (limit " + std::to_string(limit) + ")");
+    return v;
+  }
+
+ private:
+  const std::string& where_;
+};
+
+/// A normal as given may have any non-zero length; the loader normalises it.
+Vec3 normalised(const std::string& where, const std::string& pointer, Vec3 n) {
+  const double scale = std::max({std::abs(n[0]), std::abs(n[1]), std::abs(n[2])});
+  if (!(scale > 0.0)) fail(where, pointer, "must not be the zero vector");
+  for (double& c : n) c /= scale;  // first scale, so tiny or huge components neither under- nor overflow
+  const double len = std::hypot(n[0], n[1], n[2]);
+  for (double& c : n) c /= len;
+  return n;
+}
+
+std::string default_name(const std::string& file_name) {
+  const std::string stem = fs::path(file_name).stem().string();
+  return usable_as_folder_name(stem) ? stem : "scene";
+}
+
+Scene read_scene_json(const json& doc, const std::string& where) {
+  const JsonReader in(where);
+  if (!doc.is_object())
+    throw InputError(scene_text::one_line(where + ": expected a JSON object at the top level, got " + doc.type_name()));
+  // The format first: another version's keys would otherwise read as unknown keys.
+  Scene s;
+  if (const auto it = doc.find("format"); it != doc.end()) {
+    s.format = in.string(*it, "/format");
+    if (s.format != k_format)
+      fail(where, "/format", "unsupported format \"" + s.format + "\" (expected \"" + k_format + "\")");
+  }
+  in.object(doc, "",
+            {"format", "name", "room", "workplane_height", "luminaire_plane_height", "reflectance",
+             "maintenance_factor", "texel_size", "indirect", "patch_size", "luminaires", "sensors"});
+
+  const auto name = doc.find("name");
+  s.name = name != doc.end() ? in.string(*name, "/name") : default_name(where);
+  if (s.name.empty()) fail(where, "/name", "must not be empty");
+
+  const json& room = in.required(doc, "", "room");
+  in.object(room, "/room", {"length", "width", "height"});
+  s.room.length = in.number(in.required(room, "/room", "length"), "/room/length");
+  s.room.width = in.number(in.required(room, "/room", "width"), "/room/width");
+  s.room.height = in.number(in.required(room, "/room", "height"), "/room/height");
+
+  in.number_if(doc, "", "workplane_height", s.workplane_height);
+  in.optional_number(doc, "", "luminaire_plane_height", s.luminaire_plane_height);
+
+  const json& refl = in.required(doc, "", "reflectance");
+  in.object(refl, "/reflectance", {"ceiling", "frieze", "walls", "workplane", "floor"});
+  s.reflectance.ceiling = in.number(in.required(refl, "/reflectance", "ceiling"), "/reflectance/ceiling");
+  s.reflectance.walls = in.number(in.required(refl, "/reflectance", "walls"), "/reflectance/walls");
+  in.optional_number(refl, "/reflectance", "frieze", s.reflectance.frieze);
+  in.optional_number(refl, "/reflectance", "workplane", s.reflectance.workplane);
+  in.optional_number(refl, "/reflectance", "floor", s.reflectance.floor);
+
+  in.number_if(doc, "", "maintenance_factor", s.maintenance_factor);
+  in.number_if(doc, "", "texel_size", s.texel_size);
+  if (const auto it = doc.find("indirect"); it != doc.end()) {
+    const std::string mode = in.string(*it, "/indirect");
+    if (mode == "basic") s.indirect = IndirectMode::basic;
+    else if (mode == "radiosity") s.indirect = IndirectMode::radiosity;
+    else fail(where, "/indirect", "must be \"basic\" or \"radiosity\" (got \"" + mode + "\")");
+  }
+  in.number_if(doc, "", "patch_size", s.patch_size);
+
+  const json& lums = in.array(in.required(doc, "", "luminaires"), "/luminaires", k_max_luminaires, "luminaires");
+  if (lums.empty()) fail(where, "/luminaires", "must hold at least one luminaire");
+  s.luminaires.reserve(lums.size());
+  for (std::size_t i = 0; i < lums.size(); ++i) {
+    const std::string p = index_pointer("luminaires", i);
+    const json& j = lums[i];
+    in.object(j, p, {"photometry", "position", "rotation_deg", "flux_lm", "multiplier"});
+    LuminaireSpec l;
+    l.photometry_path = in.string(in.required(j, p, "photometry"), p + "/photometry");
+    l.position = in.vec3(in.required(j, p, "position"), p + "/position");
+    if (const auto it = j.find("rotation_deg"); it != j.end()) l.rotation_deg = in.vec3(*it, p + "/rotation_deg");
+    in.optional_number(j, p, "flux_lm", l.flux_lm);
+    in.number_if(j, p, "multiplier", l.multiplier);
+    s.luminaires.push_back(std::move(l));
+  }
+
+  if (const auto it = doc.find("sensors"); it != doc.end()) {
+    const json& sensors = in.array(*it, "/sensors", k_max_sensors, "sensors");
+    s.sensors.reserve(sensors.size());
+    for (std::size_t i = 0; i < sensors.size(); ++i) {
+      const std::string p = index_pointer("sensors", i);
+      const json& j = sensors[i];
+      in.object(j, p, {"name", "position", "normal"});
+      Sensor sensor;
+      sensor.name = in.string(in.required(j, p, "name"), p + "/name");
+      sensor.position = in.vec3(in.required(j, p, "position"), p + "/position");
+      if (const auto n = j.find("normal"); n != j.end())
+        sensor.normal = normalised(where, p + "/normal", in.vec3(*n, p + "/normal"));
+      s.sensors.push_back(std::move(sensor));
+    }
+  }
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Photometry (stage 3)
+
+void load_photometry(Scene& s, const std::string& where, const std::string& base_dir) {
+  std::map<std::string, std::shared_ptr<const Photometry>> loaded;      // by canonical path
+  std::map<std::string, std::shared_ptr<const Photometry>> as_written;  // spares the file system
+  for (std::size_t i = 0; i < s.luminaires.size(); ++i) {
+    LuminaireSpec& l = s.luminaires[i];
+    if (const auto it = as_written.find(l.photometry_path); it != as_written.end()) {
+      l.photometry = it->second;
+      continue;
+    }
+    const std::string pointer = index_pointer("luminaires", i) + "/photometry";
+    const fs::path written(l.photometry_path);
+    const fs::path resolved = (written.is_absolute() ? written : fs::path(base_dir) / written).lexically_normal();
+    std::error_code ec;
+    fs::path key = fs::weakly_canonical(resolved, ec);
+    if (ec) key = resolved;
+    if (const auto it = loaded.find(key.string()); it != loaded.end()) {
+      l.photometry = it->second;
+      as_written.emplace(l.photometry_path, l.photometry);
+      continue;
+    }
+    const fs::path absolute = fs::absolute(resolved, ec).lexically_normal();
+    const std::string cannot_open = "cannot open '" + l.photometry_path + "' (resolved to " + absolute.string() + ")";
+    if (fs::is_directory(resolved, ec)) fail(where, pointer, cannot_open + ": is a directory");
+    if (!std::ifstream(resolved, std::ios::binary)) fail(where, pointer, cannot_open);
+    try {
+      auto photometry = std::make_shared<const Photometry>(read_photometry_file(resolved.string()));
+      loaded.emplace(key.string(), photometry);
+      as_written.emplace(l.photometry_path, photometry);
+      l.photometry = std::move(photometry);
+    } catch (const InputError& e) {
+      fail(where, pointer, e.what());
+    } catch (const RuntimeError& e) {
+      throw RuntimeError(scene_text::one_line(where + ": " + pointer + ": " + e.what()));
+    }
+  }
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Public API
+
+std::string_view indirect_mode_name(IndirectMode m) {
+  switch (m) {
+    case IndirectMode::basic: return "basic";
+    case IndirectMode::radiosity: return "radiosity";
+  }
+  return "unknown";
+}
+
+double Scene::effective_luminaire_plane_height() const {
+  if (luminaire_plane_height) return *luminaire_plane_height;
+  if (luminaires.empty()) return room.height;
+  double sum = 0.0;
+  for (const LuminaireSpec& l : luminaires) sum += l.position[2];
+  return sum / static_cast<double>(luminaires.size());
+}
+
+long long requested_texel_count(const Room& room, double texel_size) {
+  const long double n = texel_count_ld(room, texel_size);
+  if (!(n < static_cast<long double>(std::numeric_limits<long long>::max())))
+    return std::numeric_limits<long long>::max();
+  return static_cast<long long>(n);
+}
+
+Scene parse_scene(const std::string& json_text, const std::string& file_name, const std::string& base_dir) {
+  const std::string& where = file_name;
+  Scene s = read_scene_json(parse_json(json_text, where), where);
+  s.source_file = file_name;
+  check_rules(s, where, /*photometry_loaded=*/false);
+  load_photometry(s, where, base_dir);
+  for (std::size_t i = 0; i < s.luminaires.size(); ++i) check_photometry(where, s.luminaires[i], i);
+  return s;
+}
+
+Scene load_scene(const std::string& path) {
+  const fs::path p(path);
+  std::error_code ec;
+  const std::string resolved = fs::absolute(p, ec).lexically_normal().string();
+  if (fs::is_directory(p, ec)) throw InputError(path + ": is a directory, not a scene file");
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the scene file (resolved to " + resolved + ")");
+  const auto size = fs::file_size(p, ec);
+  if (!ec && size > k_max_scene_file_bytes)
+    throw InputError(path + ": the scene file has " + std::to_string(size) + " bytes (limit " +
+                     std::to_string(k_max_scene_file_bytes) + ")");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw RuntimeError(path + ": cannot read the scene file");
+  return parse_scene(text.str(), path, p.parent_path().string());
+}
+
+void validate_scene(const Scene& scene) {
+  check_rules(scene, scene.name.empty() ? std::string("scene") : scene.name, /*photometry_loaded=*/true);
+}
+
+std::string scene_to_json(const Scene& s) {
+  using ordered = nlohmann::ordered_json;
+  const auto optional = [](const std::optional<double>& v) { return v ? ordered(*v) : ordered(nullptr); };
+  const auto vec3 = [](const Vec3& v) { return ordered::array({v[0], v[1], v[2]}); };
+
+  ordered j = ordered::object();
+  j["format"] = s.format;
+  j["name"] = s.name;
+  j["room"] = ordered::object();
+  j["room"]["length"] = s.room.length;
+  j["room"]["width"] = s.room.width;
+  j["room"]["height"] = s.room.height;
+  j["workplane_height"] = s.workplane_height;
+  j["luminaire_plane_height"] = optional(s.luminaire_plane_height);  // null: mean luminaire z
+  ordered& r = j["reflectance"] = ordered::object();
+  r["ceiling"] = s.reflectance.ceiling;
+  r["frieze"] = optional(s.reflectance.frieze);  // null: = walls
+  r["walls"] = s.reflectance.walls;
+  r["workplane"] = optional(s.reflectance.workplane);  // null: derived from the floor cavity
+  r["floor"] = optional(s.reflectance.floor);          // null: = workplane
+  j["maintenance_factor"] = s.maintenance_factor;
+  j["texel_size"] = s.texel_size;
+  j["indirect"] = std::string(indirect_mode_name(s.indirect));
+  j["patch_size"] = s.patch_size;
+  ordered& lums = j["luminaires"] = ordered::array();
+  for (const LuminaireSpec& l : s.luminaires) {
+    ordered o = ordered::object();
+    o["photometry"] = l.photometry_path;
+    o["position"] = vec3(l.position);
+    o["rotation_deg"] = vec3(l.rotation_deg);
+    o["flux_lm"] = optional(l.flux_lm);
+    o["multiplier"] = l.multiplier;
+    lums.push_back(std::move(o));
+  }
+  ordered& sensors = j["sensors"] = ordered::array();
+  for (const Sensor& sensor : s.sensors) {
+    ordered o = ordered::object();
+    o["name"] = sensor.name;
+    o["position"] = vec3(sensor.position);
+    o["normal"] = vec3(sensor.normal);
+    sensors.push_back(std::move(o));
+  }
+  return j.dump(2) + "\n";
+}
+
+double luminaire_candela_scale(const LuminaireSpec& l) {
+  if (!l.flux_lm) return l.multiplier;
+  if (!l.photometry) throw InputError(l.photometry_path + ": photometry not loaded");
+  const double denominator =
+      l.photometry->rated_lumens ? *l.photometry->rated_lumens : integrate_flux(*l.photometry).total_lm;
+  if (!(denominator > 0.0) || !std::isfinite(denominator))
+    throw InputError(l.photometry_path + ": cannot rescale to flux_lm " + number(*l.flux_lm) +
+                     ": the photometry's flux is " + number(denominator) + " lm");
+  return l.multiplier * (*l.flux_lm / denominator);
+}
+
+}  // namespace luxgrid

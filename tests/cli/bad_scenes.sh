@@ -1,0 +1,175 @@
+#!/usr/bin/env bash
+# Bad scenes are refused as bad input (contract: interfaces.md, "Scene file (JSON)", "Commands"):
+# exit status 2, exactly one line "luxgrid: error: <file>: <JSON pointer>: <reason>" on stderr,
+# and nothing written to the output folder.
+#
+# usage: bash bad_scenes.sh <luxgrid-binary> <source-dir> <work-dir>
+set -u
+
+if [ $# -ne 3 ]; then
+  echo "usage: bash $0 <luxgrid-binary> <source-dir> <work-dir>" >&2
+  exit 2
+fi
+luxgrid=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+work=$3
+mkdir -p "$work" || exit 1
+work=$(cd "$work" && pwd)
+cd "$work" || exit 1
+rm -rf ./out_* ./lum ./*.json ./*.stderr ./*.stdout
+
+# An isotropic source, 79.577 cd = 1000 lm (IES LM-63-2002, TILT=NONE, relative photometry).
+mkdir -p lum
+cat > lum/iso.ies <<'IES'
+IESNA:LM-63-2002
+[TEST] isotropic test source
+TILT=NONE
+1 1000 1 3 1 1 2 0 0 0
+1 1 0
+0 90 180
+0
+79.577 79.577 79.577
+IES
+
+# A valid scene; each case below replaces one of its lines.
+ROOM='"room": {"length": 6.0, "width": 4.0, "height": 3.0},'
+HEIGHTS='"workplane_height": 0.85,'
+REFL='"reflectance": {"ceiling": 0.8, "walls": 0.5, "workplane": 0.2},'
+SIZES='"texel_size": 0.1, "patch_size": 0.25, "maintenance_factor": 0.8,'
+LUM0='{"photometry": "lum/iso.ies", "position": [1.5, 1.0, 2.6]},'
+LUM1='{"photometry": "lum/iso.ies", "position": [4.5, 3.0, 2.6]}'
+
+scene() {  # scene FILE: writes the scene from the current ROOM ... LUM1
+  cat > "$1" <<JSON
+{
+  "format": "luxgrid-scene/1",
+  $ROOM
+  $HEIGHTS
+  $REFL
+  $SIZES
+  "luminaires": [
+    $LUM0
+    $LUM1
+  ]
+}
+JSON
+}
+reset() {
+  ROOM='"room": {"length": 6.0, "width": 4.0, "height": 3.0},'
+  HEIGHTS='"workplane_height": 0.85,'
+  REFL='"reflectance": {"ceiling": 0.8, "walls": 0.5, "workplane": 0.2},'
+  SIZES='"texel_size": 0.1, "patch_size": 0.25, "maintenance_factor": 0.8,'
+  LUM0='{"photometry": "lum/iso.ies", "position": [1.5, 1.0, 2.6]},'
+  LUM1='{"photometry": "lum/iso.ies", "position": [4.5, 3.0, 2.6]}'
+}
+
+failures=0
+n=0
+run_timeout=()
+if command -v timeout > /dev/null; then run_timeout=(timeout 120); fi
+
+# expect_refused NAME EXPECTED_PREFIX [ALSO_CONTAINS]: NAME.json must exist in $work.
+expect_refused() {
+  local name=$1 expected=$2 contains=${3:-}
+  n=$((n + 1))
+  local out="out_$n"
+  "${run_timeout[@]}" "$luxgrid" compute "$name.json" -o "$work/$out" > "$name.stdout" 2> "$name.stderr"
+  local rc=$?
+  local why=()
+  [ "$rc" -eq 2 ] || why+=("exit status $rc, expected 2")
+  local lines
+  lines=$(awk 'END { print NR }' "$name.stderr")
+  [ "$lines" -eq 1 ] || why+=("stderr has $lines lines, expected exactly 1")
+  local first
+  first=$(head -n 1 "$name.stderr")
+  case "$first" in
+    "luxgrid: error: $expected"*) ;;
+    *) why+=("stderr does not start with 'luxgrid: error: $expected'") ;;
+  esac
+  if [ -n "$contains" ]; then
+    case "$first" in
+      *"$contains"*) ;;
+      *) why+=("stderr does not contain '$contains'") ;;
+    esac
+  fi
+  if [ -e "$out" ] && [ -n "$(ls -A "$out" 2> /dev/null)" ]; then why+=("$out is not empty: $(ls -A "$out" | head -5 | tr '\n' ' ')"); fi
+  local stray
+  stray=$(ls -A . | grep -E "^${out}[^0-9]" | head -5 | tr '\n' ' ')
+  [ -z "$stray" ] || why+=("stray output next to $out: $stray")
+  if [ ${#why[@]} -eq 0 ]; then
+    echo "ok   $n $name: $first"
+  else
+    failures=$((failures + 1))
+    echo "FAIL $n $name:"
+    local w
+    for w in "${why[@]}"; do echo "       $w"; done
+    echo "       stderr:"
+    sed 's/^/         | /' "$name.stderr"
+  fi
+}
+
+reset; ROOM='"room": {"length": 6.0, "width": 4.0, "hieght": 3.0},'; scene unknown_key.json
+expect_refused unknown_key "unknown_key.json: /room/hieght: " "unknown key"
+
+reset; SIZES='"texel_size": "0.1", "patch_size": 0.25, "maintenance_factor": 0.8,'; scene wrong_type.json
+expect_refused wrong_type "wrong_type.json: /texel_size: " "expected a number, got string"
+
+reset; LUM1='{"photometry": "lum/iso.ies", "position": [4.5, "3.0", 2.6]}'; scene wrong_type_position.json
+expect_refused wrong_type_position "wrong_type_position.json: /luminaires/1/position/1: " "expected a number"
+
+reset; REFL='"reflectance": {"ceiling": 0.8, "walls": 1.0, "workplane": 0.2},'; scene reflectance_one.json
+expect_refused reflectance_one "reflectance_one.json: /reflectance/walls: " "[0, 1)"
+
+reset; REFL='"reflectance": {"ceiling": 0.8, "walls": 0.5},'; scene no_workplane_or_floor.json
+expect_refused no_workplane_or_floor "no_workplane_or_floor.json: /reflectance: "
+
+reset; REFL=''; scene missing_reflectance.json
+expect_refused missing_reflectance "missing_reflectance.json: /reflectance: "
+
+reset; LUM1='{"photometry": "lum/iso.ies", "position": [4.5, 3.0, 3.4]}'; scene luminaire_above_ceiling.json
+expect_refused luminaire_above_ceiling "luminaire_above_ceiling.json: /luminaires/1/position: " "z = 3.4 > height 3.0"
+
+reset; LUM0='{"photometry": "lum/iso.ies", "position": [6.5, 1.0, 2.6]},'; scene luminaire_outside_x.json
+expect_refused luminaire_outside_x "luminaire_outside_x.json: /luminaires/0/position: " "x = 6.5"
+
+reset; LUM0='{"photometry": "lum/iso.ies", "position": [1.5, 1.0, 0.5]},'; scene luminaire_below_workplane.json
+expect_refused luminaire_below_workplane "luminaire_below_workplane.json: /luminaires/0/position: " "working plane"
+
+reset; SIZES='"texel_size": 0, "patch_size": 0.25, "maintenance_factor": 0.8,'; scene texel_zero.json
+expect_refused texel_zero "texel_zero.json: /texel_size: "
+
+reset; SIZES='"texel_size": -0.05, "patch_size": 0.25, "maintenance_factor": 0.8,'; scene texel_negative.json
+expect_refused texel_negative "texel_negative.json: /texel_size: "
+
+reset; SIZES='"texel_size": 1e-5, "patch_size": 0.25, "maintenance_factor": 0.8,'; scene texel_absurd.json
+expect_refused texel_absurd "texel_absurd.json: /texel_size: " "use texel_size >= "
+
+reset; HEIGHTS='"workplane_height": 2.0, "luminaire_plane_height": 1.5,'; scene workplane_above_luminaire_plane.json
+expect_refused workplane_above_luminaire_plane "workplane_above_luminaire_plane.json: /luminaire_plane_height: " "/workplane_height"
+
+reset; HEIGHTS='"workplane_height": 0.85, "luminaire_plane_height": 3.5,'; scene luminaire_plane_above_ceiling.json
+expect_refused luminaire_plane_above_ceiling "luminaire_plane_above_ceiling.json: /luminaire_plane_height: "
+
+reset; LUM0='{"photometry": "lum/x.ies", "position": [1.5, 1.0, 2.6]},'; scene missing_photometry.json
+expect_refused missing_photometry "missing_photometry.json: /luminaires/0/photometry: " "cannot open 'lum/x.ies'"
+
+reset; SIZES='"texel_size": 0.1, "patch_size": 5.0, "maintenance_factor": 0.8,'; scene patch_too_large.json
+expect_refused patch_too_large "patch_too_large.json: /patch_size: "
+
+reset; SIZES='"texel_size": 0.1, "patch_size": 0.001, "maintenance_factor": 0.8,'; scene patch_too_small.json
+expect_refused patch_too_small "patch_too_small.json: /patch_size: "
+
+reset; SIZES='"texel_size": 0.1, "patch_size": 0.25, "maintenance_factor": 0,'; scene maintenance_zero.json
+expect_refused maintenance_zero "maintenance_zero.json: /maintenance_factor: "
+
+reset; ROOM='"room": {"length": 6.0, "width": 4.0, "height": 3.0, "width": 5.0},'; scene duplicate_key.json
+expect_refused duplicate_key "duplicate_key.json: /room/width: " "duplicate key"
+
+# Invalid JSON: the missing ':' is on line 3 of the file.
+printf '{\n  "format": "luxgrid-scene/1",\n  "room" {"length": 6.0, "width": 4.0, "height": 3.0}\n}\n' > invalid_json.json
+expect_refused invalid_json "invalid_json.json:3: invalid JSON: "
+
+printf '{"room": {"length": 6.0, "width": 4.0, "height": 3.0},\n "reflectance": {"ceiling": 0.8, "walls": 0.5, "workplane": 0.2},\n "luminaires": []}\n' > no_luminaires.json
+expect_refused no_luminaires "no_luminaires.json: /luminaires: "
+
+echo "$n cases, $failures failed"
+[ "$failures" -eq 0 ]
