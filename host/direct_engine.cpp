@@ -76,7 +76,8 @@ lg_luminaire make_device_luminaire(const LuminaireInstance& l) {
 
 DirectEngine::DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face_count>& grids,
                            double workplane_height, double luminaire_plane_height,
-                           const std::vector<const Photometry*>& distributions, std::size_t luminaire_capacity)
+                           const std::vector<const Photometry*>& distributions, std::size_t luminaire_capacity,
+                           const DirectPathOverride& path)
     : runtime_(&runtime), faces_(make_face_table(grids, workplane_height, luminaire_plane_height)) {
   for (const auto& g : grids) texel_count_ += g.texel_count();
   const lg_face& last = faces_.back();
@@ -87,7 +88,7 @@ DirectEngine::DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face
   const std::string device = runtime.display_name();
   try {
     cl::Device& dev = runtime.device();
-    lid_image_ = !image_reads_are_slow(runtime.info());
+    lid_image_ = path.lid_in_image.value_or(!image_reads_are_slow(runtime.info()));
     if (lid_image_ && !runtime.info().image_support) lid_image_ = false;
     int max_w = 1 << 15, max_h = 1 << 15;
     if (lid_image_) {
@@ -106,7 +107,7 @@ DirectEngine::DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face
     luminaires_constant_ = tables + luminaire_capacity_ * sizeof(lg_luminaire) + 1024 <= constant_bytes;
     program_ = runtime.build_program(direct_program_files(), direct_program_options(luminaires_constant_, lid_image_),
                                      &build_report_);
-    vector_kernel_ = prefers_explicit_vectors(runtime.info());
+    vector_kernel_ = path.vector_kernel.value_or(prefers_explicit_vectors(runtime.info()));
     far_kernel_ = cl::Kernel(program_, vector_kernel_ ? "lg_direct_far8" : "lg_direct_far");
     near_kernel_ = cl::Kernel(program_, "lg_direct_near");
     flux_kernel_ = cl::Kernel(program_, "lg_flux_partials");

@@ -6,6 +6,7 @@
 #include <luxgrid/results.hpp>
 
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "host/cl_runtime.hpp"
@@ -34,11 +35,18 @@ struct DirectRun {
   double upload_ms = 0, kernel_ms = 0, reduction_ms = 0, sensors_ms = 0, readback_ms = 0;
 };
 
+/// Overrides of the device-quirk choices (host/device_quirks.hpp), so that tests can run every
+/// code path on any device.
+struct DirectPathOverride {
+  std::optional<bool> lid_in_image;
+  std::optional<bool> vector_kernel;
+};
+
 class DirectEngine {
  public:
   DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face_count>& grids, double workplane_height,
                double luminaire_plane_height, const std::vector<const Photometry*>& distributions,
-               std::size_t luminaire_capacity);
+               std::size_t luminaire_capacity, const DirectPathOverride& path = {});
 
   void set_luminaires(const std::vector<LuminaireInstance>& luminaires);
   void set_sensors(const std::vector<Sensor>& sensors);

@@ -274,6 +274,35 @@ TEST_F(DirectKernel, RandomScenesMatchDoublePrecisionHost) {
   }
 }
 
+// Every device path (image or buffer LID table, scalar or float8 kernel) on this device, so a
+// GPU's path is exercised even where CI has only a CPU.
+TEST_F(DirectKernel, EveryKernelPathMatchesDoublePrecisionHost) {
+  const Photometry asym = asymmetric();
+  const Photometry irr = irregular();
+  RoomSetup s;
+  s.room = {5.0, 3.5, 2.8};
+  s.texel = 0.07;
+  s.lids = {&asym, &irr};
+  s.luminaires = {{{1.2, 1.1, 2.5}, {10, 0, 20}, 1.0, 0}, {{3.9, 0.3, 1.9}, {0, 30, 0}, 1.3, 1},
+                  {{2.5, 3.2, 2.7}, {0, 0, 0}, 0.7, 0}};
+  grids_ = make_face_grids(s.room, s.workplane, s.texel);
+  const auto ref = detail::reference_direct_lux(grids_, reference_of(s));
+  for (bool image : {false, true}) {
+    for (bool vector : {false, true}) {
+      if (image && !runtime().info().image_support) continue;
+      detail::DirectEngine engine(runtime(), grids_, s.workplane, s.luminaire_plane, s.lids, s.luminaires.size(),
+                                  {image, vector});
+      ASSERT_EQ(engine.lid_in_image(), image);
+      ASSERT_EQ(engine.uses_vector_kernel(), vector);
+      engine.set_luminaires(s.luminaires);
+      detail::DirectRun out;
+      engine.run(out);
+      SCOPED_TRACE(std::string(image ? "image" : "buffer") + (vector ? " float8" : " scalar"));
+      expect_matches_reference(out, ref, 1e-4);
+    }
+  }
+}
+
 TEST_F(DirectKernel, BitIdenticalRunToRun) {
   const Photometry irr = irregular();
   RoomSetup s;
