@@ -26,7 +26,7 @@ std::size_t round_up(std::size_t n, std::size_t m) { return (n + m - 1) / m * m;
 }  // namespace
 
 const std::vector<std::string>& direct_program_files() {
-  static const std::vector<std::string> files = {"kernels/luxgrid_types.h", "kernels/photometric.h",
+  static const std::vector<std::string> files = {"kernels/luxgrid_types.h", "kernels/lg_math.h", "kernels/photometric.h",
                                                  "kernels/direct.cl", "kernels/reduce.cl", "kernels/sensors.cl"};
   return files;
 }

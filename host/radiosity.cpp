@@ -56,7 +56,7 @@ std::vector<DevPatch> device_patches(const std::vector<RadPatch>& patches) {
 }
 
 const std::vector<std::string>& radiosity_program_files() {
-  static const std::vector<std::string> files = {"kernels/radiosity.cl"};
+  static const std::vector<std::string> files = {"kernels/lg_math.h", "kernels/radiosity.cl"};
   return files;
 }
 

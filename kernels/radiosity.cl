@@ -40,35 +40,12 @@ typedef struct {
   int pad2;
 } lg_rad_point;
 
-/* atan2 good to about 2e-7 relative: the same reduction and minimax polynomial as
- * kernels/photometric.h (copied so that this program stands alone). */
-inline float lg_rad_atan_unit(float t) {
-  float base = 0.0f;
-  if (t > 0.41421356237f) {
-    t = (t - 1.0f) / (t + 1.0f);
-    base = 0.78539816340f;
-  }
-  const float z = t * t;
-  const float p = (((8.05374449538e-2f * z - 1.38776856032e-1f) * z + 1.99777106478e-1f) * z - 3.33329491539e-1f) * z * t + t;
-  return base + p;
-}
-
-inline float lg_rad_atan2(float y, float x) {
-  const float ax = fabs(x), ay = fabs(y);
-  const float mx = fmax(ax, ay), mn = fmin(ax, ay);
-  const float t = mx > 0.0f ? mn / mx : 0.0f;
-  float a = lg_rad_atan_unit(t);
-  if (ay > ax) a = 1.57079632679f - a;
-  if (x < 0.0f) a = 3.14159265359f - a;
-  return y < 0.0f ? -a : a;
-}
-
 inline float lg_rad_comp(float4 v, int axis) { return axis == 0 ? v.x : (axis == 1 ? v.y : v.z); }
 
 /* x ln(y) with the limit 0 at x == 0. */
 inline float lg_rad_xlogy(float x, float y) { return x == 0.0f ? 0.0f : x * log(y); }
 /* a atan(b / a) with the limit 0 at a == 0 (a >= 0). */
-inline float lg_rad_aatan(float a, float b) { return a == 0.0f ? 0.0f : a * lg_rad_atan2(b, a); }
+inline float lg_rad_aatan(float a, float b) { return a == 0.0f ? 0.0f : a * lg_atan2(b, a); }
 
 /* A_1 F_12 of parallel rectangles [x0,x1]x[y0,y1] (plane 0) and [p0,p1]x[q0,q1] (plane c). */
 inline float lg_rad_parallel(float x0, float x1, float y0, float y1, float p0, float p1, float q0, float q1, float c) {
@@ -143,7 +120,7 @@ inline float lg_rad_point_to_patch(float3 p, float3 n, const lg_rad_patch q) {
     const float3 cr = cross(s, e);
     const float cl = length(cr);
     if (!(cl > 0.0f)) continue;
-    sum += lg_rad_atan2(cl, dot(s, e)) * dot(n, cr) / cl;
+    sum += lg_atan2(cl, dot(s, e)) * dot(n, cr) / cl;
   }
   return fabs(sum) / (2.0f * LG_RAD_PI);
 }

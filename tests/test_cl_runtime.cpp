@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <fstream>
 
+#include "host/direct_engine.hpp"
 #include "host/program_cache.hpp"
 #include "support/device_fixture.hpp"
 #include "support/temp_dir.hpp"
@@ -166,15 +167,15 @@ TEST_F(ProgramBuild, BrokenKernelErrorNamesFileLineAndDevice) {
   unsetenv("LUXGRID_NO_CACHE");
 }
 
-TEST_F(ProgramBuild, EmbeddedEngineSourcesBuild) {
-  // The real kernels, built from the embedded text with the engine's options.
-  detail::BuildReport report;
-  EXPECT_NO_THROW(runtime().build_program({"kernels/luxgrid_types.h", "kernels/photometric.h", "kernels/direct.cl",
-                                           "kernels/reduce.cl", "kernels/sensors.cl"},
-                                          "-cl-std=CL1.2 -DLG_LUM_SPACE=__constant -DLG_LID_IMAGE", &report));
-  EXPECT_NO_THROW(runtime().build_program({"kernels/luxgrid_types.h", "kernels/photometric.h", "kernels/direct.cl",
-                                           "kernels/reduce.cl", "kernels/sensors.cl"},
-                                          "-cl-std=CL1.2 -DLG_LUM_SPACE=__global", &report));
+TEST_F(ProgramBuild, EmbeddedEngineSourcesBuildWithEveryOptionSet) {
+  // The real kernels, built from the embedded text with each option set the engine may use.
+  for (bool constant : {false, true})
+    for (bool image : {false, true}) {
+      detail::BuildReport report;
+      EXPECT_NO_THROW(runtime().build_program(detail::direct_program_files(),
+                                              detail::direct_program_options(constant, image), &report))
+          << detail::direct_program_options(constant, image);
+    }
 }
 
 }  // namespace
