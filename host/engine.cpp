@@ -339,6 +339,21 @@ struct Engine::Impl {
     return Surface::workplane;
   }
 
+  // Applies `change` to a copy of luminaire `index`, validates the scene with it (the luminaire
+  // plane stays the one the engine was built with: it defines the bands and exchange factors),
+  // and only then commits and re-uploads the luminaire table. A refused change leaves the
+  // engine as it was.
+  template <class Change>
+  void update_luminaire(std::size_t index, Change change) {
+    check_index(index);
+    Scene candidate = scene;
+    change(candidate.luminaires[index]);
+    if (!candidate.luminaire_plane_height) candidate.luminaire_plane_height = luminaire_plane_height;
+    validate_scene(candidate);
+    change(scene.luminaires[index]);
+    upload_luminaires();
+  }
+
   void check_index(std::size_t index) const {
     if (index >= scene.luminaires.size()) {
       throw InputError("luminaire index " + std::to_string(index) + " out of range (the scene has " +
@@ -364,29 +379,17 @@ KernelBuildInfo Engine::kernel_build() const {
 Results Engine::compute() { return impl_->compute(); }
 
 void Engine::set_luminaire_pose(std::size_t index, const Vec3& position, const Vec3& rotation_deg) {
-  impl_->check_index(index);
-  Scene candidate = impl_->scene;
-  candidate.luminaires[index].position = position;
-  candidate.luminaires[index].rotation_deg = rotation_deg;
-  // The luminaire plane is fixed at engine creation (it defines the bands and the exchange
-  // factors); a moved luminaire must stay above the working plane and inside the room.
-  if (!candidate.luminaire_plane_height) candidate.luminaire_plane_height = impl_->luminaire_plane_height;
-  validate_scene(candidate);
-  impl_->scene.luminaires[index].position = position;
-  impl_->scene.luminaires[index].rotation_deg = rotation_deg;
-  impl_->upload_luminaires();
+  impl_->update_luminaire(index, [&](LuminaireSpec& l) {
+    l.position = position;
+    l.rotation_deg = rotation_deg;
+  });
 }
 
 void Engine::set_luminaire_flux(std::size_t index, std::optional<double> flux_lm, double multiplier) {
-  impl_->check_index(index);
-  Scene candidate = impl_->scene;
-  candidate.luminaires[index].flux_lm = flux_lm;
-  candidate.luminaires[index].multiplier = multiplier;
-  if (!candidate.luminaire_plane_height) candidate.luminaire_plane_height = impl_->luminaire_plane_height;
-  validate_scene(candidate);
-  impl_->scene.luminaires[index].flux_lm = flux_lm;
-  impl_->scene.luminaires[index].multiplier = multiplier;
-  impl_->upload_luminaires();
+  impl_->update_luminaire(index, [&](LuminaireSpec& l) {
+    l.flux_lm = flux_lm;
+    l.multiplier = multiplier;
+  });
 }
 
 ScalarBaseline Engine::run_scalar_baseline() {
