@@ -1,5 +1,8 @@
 #include "app/commands.hpp"
 
+#include "app/bench_command.hpp"
+#include "app/view_command.hpp"
+
 #include <luxgrid/luxgrid.hpp>
 
 #include <atomic>
@@ -148,12 +151,17 @@ void register_commands(CLI::App& app) {
   compute->add_flag("--direct-only", g_opt.direct_only, "Direct illuminance only (every indirect figure 0)");
   compute->add_option("--indirect", g_opt.indirect, "Override the scene's indirect mode")->check(CLI::IsMember({"basic", "radiosity"}));
   compute->add_flag("-q,--quiet", g_opt.quiet, "No progress indication on stderr");
+
+  register_bench_command(app);
+  register_view_command(app);
 }
 
 int run_selected(CLI::App& app) {
   if (app.got_subcommand("devices")) return cmd_devices();
   if (app.got_subcommand("photometry")) return cmd_photometry();
   if (app.got_subcommand("compute")) return cmd_compute();
+  if (app.got_subcommand("bench")) return run_bench_command();
+  if (app.got_subcommand("view")) return run_view_command();
   return 2;
 }
 
