@@ -46,7 +46,7 @@ Rgb8 interpolate(double t) {
 /// 256 entries (8-bit output needs no more). Rounding each channel to 8 bits can make the
 /// luminance dip by a hair where one channel falls while the others rise; such an entry keeps
 /// the previous entry's value in its falling channels, so the luminance never decreases.
-const std::array<Rgb8, 256>& lut() {
+const std::array<Rgb8, 256>& viridis_lut_impl() {
   static const std::array<Rgb8, 256> table = [] {
     std::array<Rgb8, 256> t{};
     for (std::size_t k = 0; k < t.size(); ++k) {
@@ -64,10 +64,34 @@ const std::array<Rgb8, 256>& lut() {
 
 }  // namespace
 
+const std::array<Rgb8, 256>& viridis_lut() { return viridis_lut_impl(); }
+
+std::string format_fixed(double value, int decimals) {
+  if (!std::isfinite(value)) return std::isnan(value) ? "nan" : (value > 0 ? "inf" : "-inf");
+  if (std::abs(value) < 0.5 * std::pow(10.0, -decimals)) value = 0.0;  // no "-0.0"
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::fixed, decimals);
+  if (res.ec != std::errc()) return "?";
+  return std::string(buf, res.ptr);
+}
+
+std::string format_short(double value, int max_decimals) {
+  std::string s = format_fixed(value, max_decimals);
+  if (s.find('.') != std::string::npos) {
+    while (!s.empty() && s.back() == '0') s.pop_back();
+    if (!s.empty() && s.back() == '.') s.pop_back();
+  }
+  return s;
+}
+
+}  // namespace luxgrid::detail
+
+namespace luxgrid {
+
 Rgb8 viridis(double t) {
   if (std::isnan(t)) return Rgb8{128, 128, 128};
   t = std::clamp(t, 0.0, 1.0);
-  return lut()[static_cast<std::size_t>(std::lround(t * 255.0))];
+  return detail::viridis_lut()[static_cast<std::size_t>(std::lround(t * 255.0))];
 }
 
 double ColorScale::normalise(double lux) const {
@@ -111,22 +135,4 @@ ColorScale make_color_scale(double max_lux) {
   return s;
 }
 
-std::string format_fixed(double value, int decimals) {
-  if (!std::isfinite(value)) return std::isnan(value) ? "nan" : (value > 0 ? "inf" : "-inf");
-  if (std::abs(value) < 0.5 * std::pow(10.0, -decimals)) value = 0.0;  // no "-0.0"
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::fixed, decimals);
-  if (res.ec != std::errc()) return "?";
-  return std::string(buf, res.ptr);
-}
-
-std::string format_short(double value, int max_decimals) {
-  std::string s = format_fixed(value, max_decimals);
-  if (s.find('.') != std::string::npos) {
-    while (!s.empty() && s.back() == '0') s.pop_back();
-    if (!s.empty() && s.back() == '.') s.pop_back();
-  }
-  return s;
-}
-
-}  // namespace luxgrid::detail
+}  // namespace luxgrid

@@ -4,6 +4,7 @@
 #include <luxgrid/devices.hpp>
 #include <luxgrid/engine.hpp>
 #include <luxgrid/error.hpp>
+#include <luxgrid/colormap.hpp>
 #include <luxgrid/photometry.hpp>
 #include <luxgrid/results.hpp>
 #include <luxgrid/scene.hpp>
