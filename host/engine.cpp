@@ -151,19 +151,48 @@ struct Engine::Impl {
     }
     res.timing.solve_ms = ms_since(t_solve);
 
+    fill_surfaces(res, sol.direct_flux_lm, sol.total_flux_lm);
+    // Basic Method offsets (contract): the ceiling's on the ceiling, the working plane's on the
+    // floor and the working plane, on walls the band that holds the texel row's centre.
+    auto offset = [&](Surface s) { return static_cast<float>(res.surfaces[static_cast<std::size_t>(s)].indirect_lux); };
+    std::array<float, k_face_count> face_offset{};
+    face_offset[static_cast<std::size_t>(Face::ceiling)] = offset(Surface::ceiling);
+    face_offset[static_cast<std::size_t>(Face::floor)] = offset(Surface::workplane);
+    face_offset[static_cast<std::size_t>(Face::workplane)] = offset(Surface::workplane);
+    fill_faces(res, [&](std::size_t, const FaceGrid& g, int iv) {
+      return is_wall(g.face) ? offset(wall_band(g.origin[2] + (iv + 0.5) * g.dv)) : face_offset[static_cast<std::size_t>(g.face)];
+    });
+    // Utilance: a ratio of initial fluxes (CIE 52), so without the maintenance factor.
+    res.utilance = utilance(sol.total_flux_lm, res.luminaire_lumens);
+    for (std::size_t i = 0; i < scene.sensors.size(); ++i) {
+      add_sensor(res, i, offset(sensor_surface(scene.sensors[i])));
+    }
+    finish_timings(res, t0);
+    return res;
+  }
+
+  // Area means and fluxes of the four surfaces from initial fluxes (maintained figures).
+  void fill_surfaces(Results& res, const std::array<double, k_surface_count>& direct_flux,
+                     const std::array<double, k_surface_count>& total_flux) const {
     const double mf = scene.maintenance_factor;
     for (std::size_t j = 0; j < k_surface_count; ++j) {
       SurfaceResult& s = res.surfaces[j];
       s.area_m2 = system.area_m2[j];
       if (s.area_m2 <= 0) continue;  // a zero-area surface stays, with every figure 0
-      s.direct_flux_lm = mf * sol.direct_flux_lm[j];
-      s.total_flux_lm = mf * sol.total_flux_lm[j];
+      s.direct_flux_lm = mf * direct_flux[j];
+      s.total_flux_lm = mf * total_flux[j];
       s.direct_lux = s.direct_flux_lm / s.area_m2;
       s.mean_lux = s.total_flux_lm / s.area_m2;
       s.indirect_lux = s.mean_lux - s.direct_lux;
     }
-    auto offset = [&](Surface s) { return static_cast<float>(res.surfaces[static_cast<std::size_t>(s)].indirect_lux); };
+  }
 
+  // Every face's texels: the maintained direct value of the last run, the maintained indirect
+  // value `indirect_at(flat index, grid, iv)`, and the face statistics; then the EN 12464-1
+  // working-plane metrics.
+  template <class IndirectAt>
+  void fill_faces(Results& res, IndirectAt indirect_at) const {
+    const auto mf = static_cast<float>(scene.maintenance_factor);
     std::size_t first = 0;
     for (std::size_t f = 0; f < k_face_count; ++f) {
       FaceResult& fr = res.faces[f];
@@ -171,20 +200,12 @@ struct Engine::Impl {
       const std::size_t n = fr.grid.texel_count();
       fr.direct_lux.resize(n);
       fr.indirect_lux.resize(n);
-      const Face face = fr.grid.face;
       double sum = 0, direct_sum = 0, mn = std::numeric_limits<double>::infinity(), mx = 0;
       for (int iv = 0; iv < fr.grid.nv; ++iv) {
-        float ie = 0;
-        if (face == Face::ceiling) {
-          ie = offset(Surface::ceiling);
-        } else if (face == Face::floor || face == Face::workplane) {
-          ie = offset(Surface::workplane);
-        } else {
-          ie = offset(wall_band(fr.grid.origin[2] + (iv + 0.5) * fr.grid.dv));
-        }
         for (int iu = 0; iu < fr.grid.nu; ++iu) {
           const std::size_t i = static_cast<std::size_t>(iv) * static_cast<std::size_t>(fr.grid.nu) + static_cast<std::size_t>(iu);
-          const float e = static_cast<float>(mf) * last_run.direct_lux[first + i];
+          const float e = mf * last_run.direct_lux[first + i];
+          const float ie = indirect_at(first + i, fr.grid, iv);
           fr.direct_lux[i] = e;
           fr.indirect_lux[i] = ie;
           const double total = static_cast<double>(e) + ie;
@@ -208,24 +229,27 @@ struct Engine::Impl {
     res.workplane.diversity_ud = wp.max_lux > 0 ? wp.min_lux / wp.max_lux : 0.0;
     res.workplane.nu = wp.grid.nu;
     res.workplane.nv = wp.grid.nv;
-    // Utilance: a ratio of initial fluxes (CIE 52), so without the maintenance factor.
-    res.utilance = res.luminaire_lumens > 0 ? sol.total_flux_lm[static_cast<std::size_t>(Surface::workplane)] / res.luminaire_lumens : 0.0;
+  }
 
-    for (std::size_t i = 0; i < scene.sensors.size(); ++i) {
-      SensorResult sr;
-      sr.sensor = scene.sensors[i];
-      sr.direct_lux = mf * last_run.sensor_lux[i];
-      sr.indirect_lux = offset(sensor_surface(sr.sensor));
-      res.sensors.push_back(sr);
-    }
+  static double utilance(const std::array<double, k_surface_count>& total_flux, double lumens) {
+    return lumens > 0 ? total_flux[static_cast<std::size_t>(Surface::workplane)] / lumens : 0.0;
+  }
 
+  void add_sensor(Results& res, std::size_t i, double indirect_lux) const {
+    SensorResult sr;
+    sr.sensor = scene.sensors[i];
+    sr.direct_lux = scene.maintenance_factor * last_run.sensor_lux[i];
+    sr.indirect_lux = indirect_lux;
+    res.sensors.push_back(sr);
+  }
+
+  void finish_timings(Results& res, Clock::time_point t0) const {
     res.timing.upload_ms = last_run.upload_ms;
     res.timing.direct_kernel_ms = last_run.kernel_ms;
     res.timing.reduction_ms = last_run.reduction_ms;
     res.timing.sensors_ms = last_run.sensors_ms;
     res.timing.readback_ms = last_run.readback_ms;
     res.timing.total_ms = ms_since(t0);
-    return res;
   }
 
   // --- radiosity mode (issue 9): per-texel indirect from the patch solution ---
@@ -236,88 +260,38 @@ struct Engine::Impl {
     const auto& ch = last_run.channel_flux_lm;
     radiosity->run(last_run.direct_lux, last_radiosity);
     const detail::RadiosityRun& rad = last_radiosity;
-    const double mf = scene.maintenance_factor;
-    std::array<double, k_surface_count> direct_flux = {ch[LG_FACE_CEILING], ch[LG_CHANNEL_FRIEZE], ch[LG_CHANNEL_WALLS],
-                                                       ch[LG_FACE_WORKPLANE]};
+    const auto mf = static_cast<float>(scene.maintenance_factor);
+    fill_faces(res, [&](std::size_t flat, const FaceGrid&, int) { return mf * rad.indirect_lux[flat]; });
+    // Indirect flux on each band (initial lumens), straddling wall rows split by area.
     std::array<double, k_surface_count> indirect_flux{};
     std::size_t first = 0;
-    for (std::size_t f = 0; f < k_face_count; ++f) {
-      FaceResult& fr = res.faces[f];
-      fr.grid = grids[f];
-      const std::size_t n = fr.grid.texel_count();
-      fr.direct_lux.resize(n);
-      fr.indirect_lux.resize(n);
-      const Face face = fr.grid.face;
-      const double cell = fr.grid.cell_area_m2();
-      double sum = 0, direct_sum = 0, mn = std::numeric_limits<double>::infinity(), mx = 0;
-      for (int iv = 0; iv < fr.grid.nv; ++iv) {
-        const double z0 = fr.grid.origin[2] + iv * fr.grid.dv, z1 = z0 + fr.grid.dv;
-        const double frac_frieze = std::max(0.0, z1 - std::max(z0, luminaire_plane_height)) / fr.grid.dv;
-        const double frac_walls =
-            std::max(0.0, std::min(z1, luminaire_plane_height) - std::max(z0, workplane_height)) / fr.grid.dv;
-        double row_indirect = 0;
-        for (int iu = 0; iu < fr.grid.nu; ++iu) {
-          const std::size_t i = static_cast<std::size_t>(iv) * static_cast<std::size_t>(fr.grid.nu) + static_cast<std::size_t>(iu);
-          const float e = static_cast<float>(mf) * last_run.direct_lux[first + i];
-          const float ie = static_cast<float>(mf) * rad.indirect_lux[first + i];
-          fr.direct_lux[i] = e;
-          fr.indirect_lux[i] = ie;
-          const double total = static_cast<double>(e) + ie;
-          sum += total;
-          direct_sum += e;
-          row_indirect += rad.indirect_lux[first + i];
-          mn = std::min(mn, total);
-          mx = std::max(mx, total);
-        }
-        row_indirect *= cell;  // initial lumens
-        if (face == Face::ceiling) indirect_flux[static_cast<std::size_t>(Surface::ceiling)] += row_indirect;
-        if (face == Face::workplane) indirect_flux[static_cast<std::size_t>(Surface::workplane)] += row_indirect;
-        if (is_wall(face)) {
-          indirect_flux[static_cast<std::size_t>(Surface::frieze)] += frac_frieze * row_indirect;
-          indirect_flux[static_cast<std::size_t>(Surface::walls)] += frac_walls * row_indirect;
+    for (const FaceGrid& g : grids) {
+      for (int iv = 0; iv < g.nv; ++iv) {
+        double row = 0;
+        for (int iu = 0; iu < g.nu; ++iu) row += rad.indirect_lux[first + static_cast<std::size_t>(iv * g.nu + iu)];
+        row *= g.cell_area_m2();
+        if (g.face == Face::ceiling) indirect_flux[static_cast<std::size_t>(Surface::ceiling)] += row;
+        if (g.face == Face::workplane) indirect_flux[static_cast<std::size_t>(Surface::workplane)] += row;
+        if (is_wall(g.face)) {
+          const double z0 = g.origin[2] + iv * g.dv, z1 = z0 + g.dv;
+          indirect_flux[static_cast<std::size_t>(Surface::frieze)] +=
+              row * std::max(0.0, z1 - std::max(z0, luminaire_plane_height)) / g.dv;
+          indirect_flux[static_cast<std::size_t>(Surface::walls)] +=
+              row * std::max(0.0, std::min(z1, luminaire_plane_height) - std::max(z0, workplane_height)) / g.dv;
         }
       }
-      fr.mean_lux = sum / static_cast<double>(n);
-      fr.min_lux = mn;
-      fr.max_lux = mx;
-      fr.direct_flux_lm = direct_sum * cell;
-      first += n;
+      first += g.texel_count();
     }
-    for (std::size_t j = 0; j < k_surface_count; ++j) {
-      SurfaceResult& s = res.surfaces[j];
-      s.area_m2 = system.area_m2[j];
-      if (s.area_m2 <= 0) continue;  // a zero-area surface stays, with every figure 0
-      s.direct_flux_lm = mf * direct_flux[j];
-      s.total_flux_lm = mf * (direct_flux[j] + indirect_flux[j]);
-      s.direct_lux = s.direct_flux_lm / s.area_m2;
-      s.mean_lux = s.total_flux_lm / s.area_m2;
-      s.indirect_lux = s.mean_lux - s.direct_lux;
-    }
-    const FaceResult& wp = res.face(Face::workplane);
-    res.workplane.mean_lux = wp.mean_lux;
-    res.workplane.min_lux = wp.min_lux;
-    res.workplane.max_lux = wp.max_lux;
-    res.workplane.uniformity_u0 = wp.mean_lux > 0 ? wp.min_lux / wp.mean_lux : 0.0;
-    res.workplane.diversity_ud = wp.max_lux > 0 ? wp.min_lux / wp.max_lux : 0.0;
-    res.workplane.nu = wp.grid.nu;
-    res.workplane.nv = wp.grid.nv;
-    const std::size_t iwp = static_cast<std::size_t>(Surface::workplane);
-    res.utilance = res.luminaire_lumens > 0 ? (direct_flux[iwp] + indirect_flux[iwp]) / res.luminaire_lumens : 0.0;
-    for (std::size_t i = 0; i < scene.sensors.size(); ++i) {
-      SensorResult sr;
-      sr.sensor = scene.sensors[i];
-      sr.direct_lux = mf * last_run.sensor_lux[i];
-      sr.indirect_lux = mf * rad.sensor_indirect_lux[i];
-      res.sensors.push_back(sr);
-    }
+    const std::array<double, k_surface_count> direct_flux = {ch[LG_FACE_CEILING], ch[LG_CHANNEL_FRIEZE],
+                                                             ch[LG_CHANNEL_WALLS], ch[LG_FACE_WORKPLANE]};
+    std::array<double, k_surface_count> total_flux{};
+    for (std::size_t j = 0; j < k_surface_count; ++j) total_flux[j] = direct_flux[j] + indirect_flux[j];
+    fill_surfaces(res, direct_flux, total_flux);
+    res.utilance = utilance(total_flux, res.luminaire_lumens);
+    for (std::size_t i = 0; i < scene.sensors.size(); ++i) add_sensor(res, i, mf * rad.sensor_indirect_lux[i]);
+    finish_timings(res, t0);
     res.timing.solve_ms = rad.solve.milliseconds;
     res.timing.indirect_ms = rad.gather_ms;
-    res.timing.upload_ms = last_run.upload_ms;
-    res.timing.direct_kernel_ms = last_run.kernel_ms;
-    res.timing.reduction_ms = last_run.reduction_ms;
-    res.timing.sensors_ms = last_run.sensors_ms;
-    res.timing.readback_ms = last_run.readback_ms;
-    res.timing.total_ms = ms_since(t0);
     return res;
   }
   // --- end radiosity mode ---
