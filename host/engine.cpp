@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 
@@ -77,10 +78,36 @@ struct Engine::Impl {
       rr.frieze = reflectance[static_cast<std::size_t>(Surface::frieze)];
       rr.walls = r.walls;
       reflectance_used["floor"] = rr.floor;
+      check_patch_budget();
       radiosity = std::make_unique<detail::RadiositySolver>(runtime, grids, scene.room, workplane_height,
                                                             luminaire_plane_height, scene.patch_size, rr, scene.sensors);
     }
     // --- end radiosity mode ---
+  }
+
+  // Refuses, before anything is allocated, a patch size whose radiosity matrices would not fit
+  // (the message suggests the smallest patch size that does).
+  void check_patch_budget() const {
+    const auto count = [&](double p) {
+      return detail::requested_patch_count(scene.room, workplane_height, luminaire_plane_height, p);
+    };
+    const long long n = count(scene.patch_size);
+    if (n <= detail::k_max_radiosity_patches) return;
+    double lo = scene.patch_size, hi = 2.0;
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (count(mid) <= detail::k_max_radiosity_patches ? hi : lo) = mid;
+    }
+    // Round up to 3 significant digits, then step until it fits.
+    const double scale = std::pow(10.0, std::floor(std::log10(hi)) - 2);
+    double suggestion = std::ceil(hi / scale) * scale;
+    while (count(suggestion) > detail::k_max_radiosity_patches) suggestion += scale;
+    char given[32], buf[32];
+    std::snprintf(given, sizeof given, "%g", scene.patch_size);
+    std::snprintf(buf, sizeof buf, "%.3g", suggestion);
+    throw InputError(scene.name + ": /patch_size: " + given + " m gives " +
+                     std::to_string(n) + " patches; the radiosity mode handles at most " +
+                     std::to_string(detail::k_max_radiosity_patches) + " (its matrices grow with the square); use patch_size >= " + buf);
   }
 
   void resolve_reflectances() {

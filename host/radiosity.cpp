@@ -5,6 +5,7 @@
 #include <luxgrid/error.hpp>
 
 #include <algorithm>
+#include <limits>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -134,6 +135,20 @@ std::vector<double> rule_cuts(double lo, double hi, double size) {
   for (int i = 0; i <= n; ++i) c[static_cast<std::size_t>(i)] = lo + (hi - lo) * i / n;
   c.back() = hi;
   return c;
+}
+
+long long requested_patch_count(const Room& room, double wp, double lum, double patch_size) {
+  if (!(patch_size > 0)) return std::numeric_limits<long long>::max();
+  auto cells = [&](double extent) {
+    const double n = std::ceil(extent / patch_size - 1e-6);
+    return std::max(1.0, std::min(n, 1e15));
+  };
+  double rows = 0;  // wall rows: each band cut on its own
+  const double planes[4] = {0.0, wp, lum, room.height};
+  for (int k = 0; k < 3; ++k)
+    if (planes[k + 1] > planes[k]) rows += cells(planes[k + 1] - planes[k]);
+  const double total = 2 * cells(room.length) * cells(room.width) + 2 * rows * (cells(room.length) + cells(room.width));
+  return total >= 9e18 ? std::numeric_limits<long long>::max() : static_cast<long long>(total);
 }
 
 PatchModel make_room_patches(const std::array<FaceGrid, k_face_count>& grids, const Room& room, double wp, double lum,

@@ -56,6 +56,14 @@ struct PatchModel {
 /// Cuts `extent` into ceil(extent / size - 1e-6) equal parts (at least 1): the texel rule.
 std::vector<double> rule_cuts(double lo, double hi, double size);
 
+/// Most patches the radiosity mode accepts: its exchange matrix and gather operator grow with
+/// the square of the patch count (about 8 n^2 bytes: 540 MB at this limit).
+inline constexpr long long k_max_radiosity_patches = 8192;
+
+/// Patches make_room_patches would cut, computed without allocating (saturating).
+long long requested_patch_count(const Room& room, double workplane_height, double luminaire_plane_height,
+                                double patch_size);
+
 /// The room's patches: every face cut by the texel rule at `patch_size`; wall rows cut
 /// separately in [0, wp], [wp, lum] and [lum, H] (empty bands skipped), so no patch straddles
 /// a band boundary.

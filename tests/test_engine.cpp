@@ -172,5 +172,32 @@ TEST_F(EnginePath, MovingALuminaireIsCheapAndValidated) {
   EXPECT_EQ(c.face(Face::floor).direct_lux[0], b.face(Face::floor).direct_lux[0]);
 }
 
+TEST_F(EnginePath, RadiosityPatchBudgetIsCheckedBeforeAllocation) {
+  Scene s = cie_cube(0.5);
+  s.room = {20.0, 15.0, 4.0};
+  s.luminaires[0].position = {10.0, 7.0, 2.0};
+  s.indirect = IndirectMode::radiosity;
+  s.patch_size = 0.01;  // 6.4 million patches: the matrices alone would need 3e14 bytes
+  try {
+    Engine engine(s);
+    FAIL() << "an absurd patch count must be refused";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("cie171-5.8: /patch_size: 0.01 m gives "), std::string::npos) << msg;
+    const std::size_t at = msg.find("use patch_size >= ");
+    ASSERT_NE(at, std::string::npos) << msg;
+    const double suggested = std::stod(msg.substr(at + 18));
+    // Recount independently of the engine: 2 L W faces, wall rows cut at 2.0 m (the planes are
+    // 0 and 2 here: workplane 0, luminaire plane 2), the texel rule ceil(a / p - 1e-6).
+    auto cells = [](double a, double p) { return std::max(1.0, std::ceil(a / p - 1e-6)); };
+    auto count = [&](double p) {
+      const double rows = cells(2.0, p) + cells(2.0, p);
+      return 2 * cells(20, p) * cells(15, p) + 2 * rows * (cells(20, p) + cells(15, p));
+    };
+    EXPECT_LE(count(suggested), 8192.0);
+    EXPECT_GT(count(suggested * 0.99), 8192.0);
+  }
+}
+
 }  // namespace
 }  // namespace luxgrid
