@@ -71,6 +71,22 @@ Vec3 cross(const Vec3& a, const Vec3& b) {
 }
 double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
 
+// Both closed forms are a sum over the 16 corner combinations (i, j, k, l) of two rectangles
+// with alternating sign (-1)^(i+j+k+l) of a primitive function of the corner coordinates.
+template <class Primitive>
+double alternating_corner_sum(const double (&a)[2], const double (&b)[2], const double (&c)[2], const double (&d)[2],
+                              Primitive primitive) {
+  double sum = 0.0;
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j)
+      for (int k = 0; k < 2; ++k)
+        for (int l = 0; l < 2; ++l) {
+          const double sign = ((i + j + k + l) % 2 == 0) ? 1.0 : -1.0;
+          sum += sign * primitive(a[i], b[j], c[k], d[l]);
+        }
+  return sum;
+}
+
 }  // namespace
 
 double parallel_rectangles_ff(Interval x1, Interval y1, Interval x2, Interval y2, double separation) {
@@ -82,14 +98,8 @@ double parallel_rectangles_ff(Interval x1, Interval y1, Interval x2, Interval y2
   const double ys[2] = {y1.lo, y1.hi};
   const double xis[2] = {x2.lo, x2.hi};
   const double etas[2] = {y2.lo, y2.hi};
-  double sum = 0.0;
-  for (int i = 0; i < 2; ++i)
-    for (int j = 0; j < 2; ++j)
-      for (int k = 0; k < 2; ++k)
-        for (int l = 0; l < 2; ++l) {
-          const double sign = ((i + j + k + l) % 2 == 0) ? 1.0 : -1.0;
-          sum += sign * parallel_primitive(xs[i] - xis[k], ys[j] - etas[l], c2);
-        }
+  const double sum = alternating_corner_sum(
+      xs, ys, xis, etas, [c2](double x, double y, double xi, double eta) { return parallel_primitive(x - xi, y - eta, c2); });
   return sum / (2.0 * k_pi * a1);
 }
 
@@ -102,14 +112,8 @@ double perpendicular_rectangles_ff(Interval x1, Interval y1, Interval x2, Interv
   const double ys[2] = {y1.lo, y1.hi};
   const double xis[2] = {x2.lo, x2.hi};
   const double zs[2] = {z2.lo, z2.hi};
-  double sum = 0.0;
-  for (int i = 0; i < 2; ++i)
-    for (int j = 0; j < 2; ++j)
-      for (int k = 0; k < 2; ++k)
-        for (int l = 0; l < 2; ++l) {
-          const double sign = ((i + j + k + l) % 2 == 0) ? 1.0 : -1.0;
-          sum += sign * perpendicular_primitive(xs[i] - xis[k], ys[j], zs[l]);
-        }
+  const double sum = alternating_corner_sum(
+      xs, ys, xis, zs, [](double x, double y, double xi, double z) { return perpendicular_primitive(x - xi, y, z); });
   return sum / (2.0 * k_pi * a1);
 }
 
