@@ -33,6 +33,7 @@ struct Engine::Impl {
   double luminaire_plane_height = 0.0;
   std::vector<const Photometry*> distributions;  // unique, atlas order
   std::vector<int> luminaire_lid;                // per luminaire
+  std::vector<double> distribution_lumens;       // per distribution, integrated once
   std::vector<double> luminaire_lumens;          // per luminaire, after scaling (initial)
   std::unique_ptr<detail::DirectEngine> direct;
   detail::BasicMethodSystem system;
@@ -57,6 +58,7 @@ struct Engine::Impl {
       auto it = std::find(distributions.begin(), distributions.end(), p);
       if (it == distributions.end()) {
         distributions.push_back(p);
+        distribution_lumens.push_back(integrate_flux(*p).total_lm);
         it = distributions.end() - 1;
       }
       luminaire_lid.push_back(static_cast<int>(it - distributions.begin()));
@@ -134,7 +136,7 @@ struct Engine::Impl {
       const auto& l = scene.luminaires[i];
       const double scale = luminaire_candela_scale(l);
       instances.push_back({l.position, l.rotation_deg, scale, luminaire_lid[i]});
-      luminaire_lumens.push_back(scale * integrate_flux(*l.photometry).total_lm);
+      luminaire_lumens.push_back(scale * distribution_lumens[static_cast<std::size_t>(luminaire_lid[i])]);
     }
     direct->set_luminaires(instances);
   }
