@@ -46,30 +46,10 @@ if(LUXGRID_SANITIZE)
   target_link_options(luxgrid_sanitize INTERFACE -fsanitize=address,undefined)
 endif()
 
-include(cmake/kernels.cmake)
+# cmake/kernels.cmake (the embedded kernel sources) is included by host/CMakeLists.txt, where
+# the generated file is compiled: a custom command output is visible in its own folder only.
 
-file(GLOB LUXGRID_PHOTOMETRY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/photometry/*.cpp)
-file(GLOB LUXGRID_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/*.cpp)
-
-add_library(luxgrid STATIC ${LUXGRID_PHOTOMETRY_SOURCES} ${LUXGRID_HOST_SOURCES} ${LUXGRID_EMBEDDED_KERNELS_CPP})
-add_library(luxgrid::luxgrid ALIAS luxgrid)
-target_include_directories(luxgrid
-  PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/kernels)
-target_compile_definitions(luxgrid PRIVATE
-  CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_HPP_ENABLE_EXCEPTIONS
-  CL_TARGET_OPENCL_VERSION=120)
-target_link_libraries(luxgrid
-  PRIVATE $<BUILD_INTERFACE:luxgrid_warnings> $<BUILD_INTERFACE:luxgrid_sanitize>
-          OpenCL::OpenCL $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> PkgConfig::OIIO Threads::Threads)
-if(TARGET OpenCL::HeadersCpp)
-  target_link_libraries(luxgrid PRIVATE $<BUILD_INTERFACE:OpenCL::HeadersCpp>)
-endif()
-set_target_properties(luxgrid PROPERTIES POSITION_INDEPENDENT_CODE ON)
-if(LUXGRID_SANITIZE)
-  target_link_libraries(luxgrid PUBLIC $<BUILD_INTERFACE:luxgrid_sanitize>)
-endif()
+add_subdirectory(host)
 
 # The viewer comes before app/: app/CMakeLists.txt links luxgrid_viewer only if the target exists.
 if(LUXGRID_BUILD_VIEWER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/viewer/CMakeLists.txt)

@@ -3,6 +3,7 @@
 #include "app/bench_command.hpp"
 #include "app/view_command.hpp"
 
+#include <luxgrid/io.hpp>
 #include <luxgrid/luxgrid.hpp>
 
 #include <atomic>

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <memory>
 
-#include "host/direct_engine.hpp"
-#include "host/direct_reference.hpp"
+#include "host/direct/direct_engine.hpp"
+#include "host/direct/direct_reference.hpp"
 
 namespace {
 

@@ -2,7 +2,7 @@
 // update).
 #include <benchmark/benchmark.h>
 
-#include "host/basic_method.hpp"
+#include "host/indirect/basic_method.hpp"
 
 namespace {
 

@@ -1,21 +1,24 @@
 # Installing luxgrid as a CMake package (luxgrid::luxgrid), a pkg-config module and, when
 # doxygen is present, the `docs` target. Included at the end of the top CMakeLists.txt.
 #
-# luxgrid is a static library, so its private dependencies still appear in the exported link
-# interface as $<LINK_ONLY:...>: OpenCL::OpenCL, PkgConfig::OIIO and Threads::Threads.
-# luxgridConfig.cmake recreates those three targets. The header-only dependencies
+# Two static libraries are exported: luxgrid::luxgrid (the compute core) and luxgrid::io (result
+# files). Their private dependencies still appear in the exported link interfaces as
+# $<LINK_ONLY:...>: OpenCL::OpenCL and Threads::Threads for the core, PkgConfig::OIIO for io
+# alone. luxgridConfig.cmake recreates those targets (OpenImageIO only when it is present, so
+# an embedder who wants only numbers needs no image library). The header-only dependencies
 # (nlohmann_json, the OpenCL C++ bindings) are linked as $<BUILD_INTERFACE:...>, so a consumer
 # needs neither installed. Kernels are embedded in the library: nothing else is installed.
 include(CMakePackageConfigHelpers)
 
 # The public headers need C++17 (inline constexpr, std::optional); say so to consumers.
 target_compile_features(luxgrid INTERFACE cxx_std_17)
+target_compile_features(luxgrid_io INTERFACE cxx_std_17)
 
 set(LUXGRID_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/luxgrid CACHE STRING
     "Where luxgridConfig.cmake goes, relative to the install prefix")
 mark_as_advanced(LUXGRID_INSTALL_CMAKEDIR)
 
-install(TARGETS luxgrid EXPORT luxgridTargets
+install(TARGETS luxgrid luxgrid_io EXPORT luxgridTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/luxgrid
@@ -51,19 +54,20 @@ endif()
 if(NOT IS_ABSOLUTE "${CMAKE_INSTALL_INCLUDEDIR}")
   set(LUXGRID_PC_INCLUDEDIR "\${prefix}/${CMAKE_INSTALL_INCLUDEDIR}")
 endif()
-set(_luxgrid_pc_private "")
+set(LUXGRID_PC_PRIVATE_LIBS " -lOpenCL -pthread")
+configure_file(${PROJECT_SOURCE_DIR}/cmake/luxgrid.pc.in ${PROJECT_BINARY_DIR}/luxgrid.pc @ONLY)
+set(_luxgrid_io_pc_private "")
 foreach(_dir IN LISTS OIIO_LIBRARY_DIRS)
   if(NOT _dir IN_LIST CMAKE_CXX_IMPLICIT_LINK_DIRECTORIES)  # the linker searches those anyway
-    string(APPEND _luxgrid_pc_private " -L${_dir}")
+    string(APPEND _luxgrid_io_pc_private " -L${_dir}")
   endif()
 endforeach()
 foreach(_lib IN LISTS OIIO_LIBRARIES)
-  string(APPEND _luxgrid_pc_private " -l${_lib}")
+  string(APPEND _luxgrid_io_pc_private " -l${_lib}")
 endforeach()
-string(APPEND _luxgrid_pc_private " -lOpenCL -pthread")
-set(LUXGRID_PC_PRIVATE_LIBS "${_luxgrid_pc_private}")
-configure_file(${PROJECT_SOURCE_DIR}/cmake/luxgrid.pc.in ${PROJECT_BINARY_DIR}/luxgrid.pc @ONLY)
-install(FILES ${PROJECT_BINARY_DIR}/luxgrid.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+set(LUXGRID_IO_PC_PRIVATE_LIBS "${_luxgrid_io_pc_private}")
+configure_file(${PROJECT_SOURCE_DIR}/cmake/luxgrid-io.pc.in ${PROJECT_BINARY_DIR}/luxgrid-io.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/luxgrid.pc ${PROJECT_BINARY_DIR}/luxgrid-io.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 # API reference from the Doxygen comments of the public headers, plus docs/api.md as the
 # main page. Optional: only when doxygen is installed.

@@ -110,4 +110,27 @@ typedef struct {
   lg_float4 normal;
 } lg_sensor;
 
+/* Radiosity mode (kernels/radiosity.cl). */
+/* One axis-aligned patch: the box [lo, hi] with lo[axis] == hi[axis] == the plane coordinate;
+ * `side` is the sign of the normal along `axis` (+1 or -1). The host builds them from RadPatch (host/indirect/patches.hpp). */
+typedef struct {
+  lg_float4 lo;
+  lg_float4 hi;
+  lg_int axis;
+  lg_float side;
+  lg_float area;
+  lg_int pad;
+} lg_rad_patch;
+
+/* One gather point: position and unit normal (w of position: the plane coordinate along
+ * `axis` of the face it lies on, to skip coplanar patches; axis < 0: none). */
+typedef struct {
+  lg_float4 position;
+  lg_float4 normal;
+  lg_int axis;
+  lg_int pad0;
+  lg_int pad1;
+  lg_int pad2;
+} lg_rad_point;
+
 #endif

@@ -18,27 +18,7 @@
 #define LG_RAD_FAR 3.0f
 #define LG_RAD_PI 3.14159265358979323846f
 
-/* One axis-aligned patch: the box [lo, hi] with lo[axis] == hi[axis] == the plane coordinate;
- * `side` is the sign of the normal along `axis` (+1 or -1). Mirrors host/radiosity.hpp. */
-typedef struct {
-  float4 lo;
-  float4 hi;
-  int axis;
-  float side;
-  float area;
-  int pad;
-} lg_rad_patch;
-
-/* One gather point: position and unit normal (w of position: the plane coordinate along
- * `axis` of the face it lies on, to skip coplanar patches; axis < 0: none). */
-typedef struct {
-  float4 position;
-  float4 normal;
-  int axis;
-  int pad0;
-  int pad1;
-  int pad2;
-} lg_rad_point;
+/* lg_rad_patch and lg_rad_point: kernels/luxgrid_types.h (shared with the host). */
 
 inline float lg_rad_comp(float4 v, int axis) { return axis == 0 ? v.x : (axis == 1 ? v.y : v.z); }
 

@@ -6,7 +6,7 @@ include(GoogleTest)
 
 add_library(luxgrid_test_support STATIC support/device_fixture.cpp support/temp_dir.cpp)
 target_include_directories(luxgrid_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/kernels)
-target_link_libraries(luxgrid_test_support PUBLIC luxgrid GTest::gtest luxgrid_warnings luxgrid_sanitize)
+target_link_libraries(luxgrid_test_support PUBLIC luxgrid luxgrid_io GTest::gtest luxgrid_warnings luxgrid_sanitize)
 target_compile_definitions(luxgrid_test_support PUBLIC
   LUXGRID_REAL_PHOTOMETRY_DIR="${LUXGRID_REAL_PHOTOMETRY_DIR}"
   LUXGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -13,8 +13,8 @@
 #include <luxgrid/error.hpp>
 #include <luxgrid/surfaces.hpp>
 
-#include "host/basic_method.hpp"
-#include "host/form_factors.hpp"
+#include "host/indirect/basic_method.hpp"
+#include "host/indirect/form_factors.hpp"
 
 namespace {
 

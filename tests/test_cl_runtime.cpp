@@ -9,8 +9,8 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "host/direct_engine.hpp"
-#include "host/program_cache.hpp"
+#include "host/direct/direct_engine.hpp"
+#include "host/cl/program_cache.hpp"
 #include "support/device_fixture.hpp"
 #include "support/temp_dir.hpp"
 

@@ -8,8 +8,8 @@
 #include <cstring>
 #include <random>
 
-#include "host/direct_engine.hpp"
-#include "host/direct_reference.hpp"
+#include "host/direct/direct_engine.hpp"
+#include "host/direct/direct_reference.hpp"
 #include "support/device_fixture.hpp"
 
 namespace luxgrid {

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "host/form_factors.hpp"
+#include "host/indirect/form_factors.hpp"
 
 namespace {
 

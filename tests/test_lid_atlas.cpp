@@ -9,7 +9,7 @@
 #include <cmath>
 #include <random>
 
-#include "host/lid_atlas.hpp"
+#include "host/direct/lid_atlas.hpp"
 
 namespace luxgrid {
 namespace {

@@ -14,8 +14,8 @@
 
 #include <luxgrid/luxgrid.hpp>
 
-#include "host/form_factors.hpp"
-#include "host/radiosity.hpp"
+#include "host/indirect/form_factors.hpp"
+#include "host/indirect/radiosity.hpp"
 #include "support/device_fixture.hpp"
 
 namespace {

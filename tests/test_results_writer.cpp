@@ -6,6 +6,7 @@
 #include <OpenImageIO/imageio.h>
 #include <nlohmann/json.hpp>
 
+#include <luxgrid/io.hpp>
 #include <luxgrid/error.hpp>
 #include <luxgrid/results.hpp>
 
@@ -22,8 +23,8 @@
 #include <string>
 #include <vector>
 
-#include "host/colormap.hpp"
-#include "host/image_legend.hpp"
+#include "host/output/colormap.hpp"
+#include "host/output/image_legend.hpp"
 #include "support/temp_dir.hpp"
 
 namespace {

@@ -6,6 +6,8 @@
 // Window pixels have their origin at the top-left corner, x to the right, y down, and a pixel's
 // centre at (i + 0.5, j + 0.5); the projection is the usual OpenGL one (glm::perspective and
 // glm::lookAt with z up), so a ray from ray_from_pixel passes exactly through what is drawn there.
+#include <luxgrid/scene.hpp>
+
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -159,16 +161,14 @@ int pick_nearest_sphere(const Ray& ray, const Centres& centres, double radius) {
   return best;
 }
 
-/// Rotation of a luminaire (contract: extrinsic X, then Y, then Z; R = Rz * Ry * Rx).
+/// Rotation of a luminaire: luxgrid::luminaire_rotation_matrix (the host's one definition) as
+/// a glm matrix (glm is column-major: m[column][row]).
 inline glm::dmat3 luminaire_rotation(const std::array<double, 3>& rotation_deg) {
-  const double cx = std::cos(glm::radians(rotation_deg[0])), sx = std::sin(glm::radians(rotation_deg[0]));
-  const double cy = std::cos(glm::radians(rotation_deg[1])), sy = std::sin(glm::radians(rotation_deg[1]));
-  const double cz = std::cos(glm::radians(rotation_deg[2])), sz = std::sin(glm::radians(rotation_deg[2]));
-  // glm matrices are column-major: mat3(col0, col1, col2).
-  const glm::dmat3 rx(glm::dvec3(1, 0, 0), glm::dvec3(0, cx, sx), glm::dvec3(0, -sx, cx));
-  const glm::dmat3 ry(glm::dvec3(cy, 0, -sy), glm::dvec3(0, 1, 0), glm::dvec3(sy, 0, cy));
-  const glm::dmat3 rz(glm::dvec3(cz, sz, 0), glm::dvec3(-sz, cz, 0), glm::dvec3(0, 0, 1));
-  return rz * ry * rx;
+  const Mat3 r = luminaire_rotation_matrix(rotation_deg);
+  glm::dmat3 m;
+  for (int row = 0; row < 3; ++row)
+    for (int col = 0; col < 3; ++col) m[col][row] = r[static_cast<std::size_t>(row)][static_cast<std::size_t>(col)];
+  return m;
 }
 
 /// The luminaire's gamma = 0 axis (its aiming direction) in room coordinates.

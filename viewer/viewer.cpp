@@ -90,19 +90,6 @@ OrbitCamera inside_camera(const Room& room) {
   return cam;
 }
 
-/// The scale of the result PNGs: 0 to a nice value above the largest total illuminance of any
-/// face or the working plane.
-ColorScale results_scale(const Results& r) {
-  double max_lux = 0.0;
-  for (const FaceResult& f : r.faces) {
-    for (std::size_t i = 0; i < f.direct_lux.size() && i < f.indirect_lux.size(); ++i) {
-      const double e = f.total_lux(i);
-      if (std::isfinite(e)) max_lux = std::max(max_lux, e);
-    }
-  }
-  return make_color_scale(max_lux);
-}
-
 std::vector<LuminaireMarker> markers_of(const ViewerState& s) {
   std::vector<LuminaireMarker> m;
   for (std::size_t i = 0; i < s.scene.luminaires.size(); ++i) {
@@ -230,7 +217,7 @@ class Viewer {
     state_.timings.upload_ms = ms_since(t0);
     state_.results = std::move(outcome.results);
     ++state_.updates;
-    if (!state_.lock_scale || state_.updates == 1) state_.draw.scale = results_scale(*state_.results);
+    if (!state_.lock_scale || state_.updates == 1) state_.draw.scale = make_color_scale(*state_.results);
   }
 
   void handle_mouse(const Layout& l) {

@@ -9,6 +9,8 @@
 
 namespace luxgrid {
 
+struct Results;
+
 struct Rgb8 {
   std::uint8_t r = 0, g = 0, b = 0;
 };
@@ -35,5 +37,9 @@ struct ColorScale {
 
 /// Scale from 0 to a nice value >= max_lux (a non-positive or non-finite maximum gives 0..1).
 ColorScale make_color_scale(double max_lux);
+
+/// The scale of a result set's images: 0 to a nice value at or above the largest finite total
+/// illuminance of any face or the working plane (the PNGs, summary.json and the viewer).
+ColorScale make_color_scale(const Results& results);
 
 }  // namespace luxgrid

@@ -108,13 +108,7 @@ struct Results {
   const SurfaceResult& surface(Surface s) const { return surfaces[static_cast<std::size_t>(s)]; }
 };
 
-/// Writes the contract's result files into `outdir` (summary.json, `<face>.csv`, workplane.csv,
-/// sensors.csv, `<face>.exr`, `<face>.png`). Everything is written into a temporary sibling folder
-/// first and renamed into place at the end, so a failure leaves no half-written result set.
-/// Throws RuntimeError when the folder cannot be written.
-void write_results(const Results& results, const std::string& outdir);
-
-/// summary.json as text (the same object write_results writes).
+/// summary.json as text (the same object write_results writes; in the core library).
 std::string results_summary_json(const Results& results);
 
 }  // namespace luxgrid

@@ -7,6 +7,7 @@
 #include <luxgrid/photometry.hpp>
 
 #include <array>
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
@@ -15,6 +16,29 @@
 namespace luxgrid {
 
 using Vec3 = std::array<double, 3>;
+using Mat3 = std::array<std::array<double, 3>, 3>;  ///< row-major
+
+/// The rotation of a luminaire's photometric frame (contract, "rotation_deg"): extrinsic X,
+/// then Y, then Z, so R = Rz * Ry * Rx maps the luminaire's local axes to the room (gamma = 0
+/// is local -z, C = 0 local +x, C = 90 local +y). The one definition: the direct stage, the
+/// scalar reference and the viewer's markers all use it.
+inline Mat3 luminaire_rotation_matrix(const Vec3& rotation_deg) {
+  const double k = 3.14159265358979323846 / 180.0;
+  const double cx = std::cos(rotation_deg[0] * k), sx = std::sin(rotation_deg[0] * k);
+  const double cy = std::cos(rotation_deg[1] * k), sy = std::sin(rotation_deg[1] * k);
+  const double cz = std::cos(rotation_deg[2] * k), sz = std::sin(rotation_deg[2] * k);
+  const Mat3 rx{{{1, 0, 0}, {0, cx, -sx}, {0, sx, cx}}};
+  const Mat3 ry{{{cy, 0, sy}, {0, 1, 0}, {-sy, 0, cy}}};
+  const Mat3 rz{{{cz, -sz, 0}, {sz, cz, 0}, {0, 0, 1}}};
+  const auto mul = [](const Mat3& a, const Mat3& b) {
+    Mat3 c{};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        for (int m = 0; m < 3; ++m) c[i][j] += a[i][m] * b[m][j];
+    return c;
+  };
+  return mul(rz, mul(ry, rx));
+}
 
 /// How interreflections are computed: the CIE 171 Basic Method (one indirect offset per
 /// surface) or patch-to-patch radiosity (an indirect value per texel).

@@ -5,7 +5,7 @@
 
 #include <memory>
 
-#include "host/cl_runtime.hpp"
+#include "host/cl/cl_runtime.hpp"
 
 namespace luxgrid::test {
 

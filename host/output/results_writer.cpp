@@ -1,12 +1,12 @@
 // Writing a result set (contract, "Results in OUTDIR"): summary.json, <face>.csv, sensors.csv,
 // <face>.exr and <face>.png, all into a temporary sibling folder that is renamed into place.
-#include "host/colormap.hpp"
-#include "host/image_legend.hpp"
+#include "host/output/colormap.hpp"
+#include "host/output/image_legend.hpp"
 
 #include <luxgrid/error.hpp>
+#include <luxgrid/io.hpp>
 #include <luxgrid/results.hpp>
 
-#include <nlohmann/json.hpp>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -183,80 +183,6 @@ void write_face_png(const FaceResult& f, const ColorScale& scale, const fs::path
 }
 
 // ---------------------------------------------------------------------------------------------
-// summary.json
-
-ColorScale results_color_scale(const Results& r) {
-  double max_lux = 0.0;
-  for (const FaceResult& f : r.faces) {
-    const std::size_t n = std::min(f.direct_lux.size(), f.indirect_lux.size());
-    for (std::size_t i = 0; i < n; ++i) {
-      const double e = f.total_lux(i);
-      if (std::isfinite(e)) max_lux = std::max(max_lux, e);
-    }
-  }
-  return detail::make_color_scale(max_lux);
-}
-
-nlohmann::ordered_json summary_object(const Results& r, const ColorScale& scale) {
-  using json = nlohmann::ordered_json;
-  json j;
-  j["format"] = "luxgrid-results/1";
-  j["scene"] = r.scene_name;
-  j["device"] = r.device;
-  j["indirect"] = r.indirect_mode;
-  json refl = json::object();
-  for (const auto& [k, v] : r.reflectance_used) refl[k] = v;
-  j["reflectance_used"] = refl;
-  j["maintenance_factor"] = r.maintenance_factor;
-
-  json surfaces = json::object();
-  for (Surface s : k_all_surfaces) {
-    const SurfaceResult& x = r.surface(s);
-    surfaces[std::string(surface_name(s))] = {{"area_m2", x.area_m2},       {"direct_flux_lm", x.direct_flux_lm},
-                                              {"total_flux_lm", x.total_flux_lm}, {"direct_lux", x.direct_lux},
-                                              {"indirect_lux", x.indirect_lux},   {"mean_lux", x.mean_lux}};
-  }
-  j["surfaces"] = surfaces;
-
-  const WorkplaneMetrics& w = r.workplane;
-  j["workplane"] = {{"mean_lux", w.mean_lux},           {"min_lux", w.min_lux}, {"max_lux", w.max_lux},
-                    {"uniformity_u0", w.uniformity_u0}, {"diversity_ud", w.diversity_ud}, {"nu", w.nu},
-                    {"nv", w.nv}};
-
-  json faces = json::object();
-  for (Face f : k_all_faces) {
-    const FaceResult& x = r.face(f);
-    faces[std::string(face_name(f))] = {{"mean_lux", x.mean_lux}, {"min_lux", x.min_lux},
-                                        {"max_lux", x.max_lux},   {"nu", x.grid.nu},
-                                        {"nv", x.grid.nv},        {"area_m2", x.grid.area_m2()},
-                                        {"direct_flux_lm", x.direct_flux_lm}};
-  }
-  j["faces"] = faces;
-  j["luminaires"] = {{"count", r.luminaire_count}, {"luminaire_lumens", r.luminaire_lumens}};
-  j["utilance"] = r.utilance;
-
-  json sensors = json::array();
-  for (const SensorResult& s : r.sensors) {
-    sensors.push_back({{"name", s.sensor.name},
-                       {"position", s.sensor.position},
-                       {"normal", s.sensor.normal},
-                       {"direct_lux", s.direct_lux},
-                       {"indirect_lux", s.indirect_lux},
-                       {"lux", s.lux()}});
-  }
-  j["sensors"] = sensors;
-  j["color_scale"] = {{"min_lux", scale.min_lux},
-                      {"max_lux", scale.max_lux},
-                      {"tick_step_lux", scale.tick_step},
-                      {"map", detail::k_colormap_name}};
-  const StageTimings& t = r.timing;
-  j["timing_ms"] = {{"total", t.total_ms},         {"upload", t.upload_ms},   {"direct_kernel", t.direct_kernel_ms},
-                    {"reduction", t.reduction_ms}, {"sensors", t.sensors_ms}, {"readback", t.readback_ms},
-                    {"solve", t.solve_ms},         {"indirect", t.indirect_ms}};
-  return j;
-}
-
-// ---------------------------------------------------------------------------------------------
 // The result folder.
 
 /// Every name a result set may hold; anything else in an existing OUTDIR belongs to the user.
@@ -386,10 +312,6 @@ void install(const fs::path& tmp, const fs::path& target, const std::vector<std:
 
 }  // namespace
 
-std::string results_summary_json(const Results& results) {
-  return summary_object(results, results_color_scale(results)).dump(2) + "\n";
-}
-
 void write_results(const Results& results, const std::string& outdir) {
   const auto fail = [&](const std::string& why) -> RuntimeError {
     return RuntimeError("cannot write results to '" + outdir + "': " + why);
@@ -416,10 +338,10 @@ void write_results(const Results& results, const std::string& outdir) {
       return tmp / name;
     };
 
-    const ColorScale scale = results_color_scale(results);
+    const ColorScale scale = make_color_scale(results);
     {
       TextFile summary(add("summary.json"));
-      summary.buffer() = summary_object(results, scale).dump(2) + "\n";
+      summary.buffer() = results_summary_json(results);
       summary.close();
     }
     for (Face f : k_all_faces) {

@@ -1,4 +1,4 @@
-#include "host/basic_method.hpp"
+#include "host/indirect/basic_method.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,7 @@
 
 #include <luxgrid/error.hpp>
 
-#include "host/form_factors.hpp"
+#include "host/indirect/form_factors.hpp"
 
 namespace luxgrid::detail {
 namespace {

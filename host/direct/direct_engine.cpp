@@ -1,12 +1,12 @@
-#include "host/direct_engine.hpp"
+#include "host/direct/direct_engine.hpp"
 
 #include <luxgrid/error.hpp>
 
 #include <algorithm>
 #include <chrono>
 
-#include "host/device_quirks.hpp"
-#include "host/luminaire_frame.hpp"
+#include "host/cl/device_quirks.hpp"
+#include "host/direct/luminaire_frame.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "host/opencl.hpp"
+#include "host/cl/opencl.hpp"
 
 namespace luxgrid::detail {
 

@@ -1,4 +1,4 @@
-#include "host/embedded_kernels.hpp"
+#include "host/cl/embedded_kernels.hpp"
 
 #include <stdexcept>
 

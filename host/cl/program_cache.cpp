@@ -1,4 +1,4 @@
-#include "host/program_cache.hpp"
+#include "host/cl/program_cache.hpp"
 
 #include <cstdlib>
 #include <cstring>

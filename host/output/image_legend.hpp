@@ -2,8 +2,8 @@
 // Image layout of the result grids (contract, "Results in OUTDIR": floor, ceiling and workplane
 // as a plan seen from above, walls seen from inside the room with +z up) and the false-colour
 // PNG with its legend.
-#include "host/colormap.hpp"
-#include "host/image_font.hpp"
+#include "host/output/colormap.hpp"
+#include "host/output/image_font.hpp"
 
 #include <luxgrid/results.hpp>
 

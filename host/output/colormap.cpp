@@ -1,4 +1,6 @@
-#include "host/colormap.hpp"
+#include "host/output/colormap.hpp"
+
+#include <luxgrid/results.hpp>
 
 #include <algorithm>
 #include <array>
@@ -134,5 +136,18 @@ ColorScale make_color_scale(double max_lux) {
   }
   return s;
 }
+
+ColorScale make_color_scale(const Results& r) {
+  double max_lux = 0.0;
+  for (const FaceResult& f : r.faces) {
+    const std::size_t n = std::min(f.direct_lux.size(), f.indirect_lux.size());
+    for (std::size_t i = 0; i < n; ++i) {
+      const double e = f.total_lux(i);
+      if (std::isfinite(e)) max_lux = std::max(max_lux, e);
+    }
+  }
+  return make_color_scale(max_lux);
+}
+
 
 }  // namespace luxgrid

@@ -9,9 +9,9 @@
 #include <optional>
 #include <vector>
 
-#include "host/cl_runtime.hpp"
-#include "host/device_types.hpp"
-#include "host/lid_atlas.hpp"
+#include "host/cl/cl_runtime.hpp"
+#include "host/cl/device_types.hpp"
+#include "host/direct/lid_atlas.hpp"
 
 namespace luxgrid::detail {
 

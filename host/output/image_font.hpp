@@ -2,7 +2,7 @@
 // A tiny RGB canvas with a built-in 5x7 bitmap font (no font files: CI machines have none).
 // Text is UTF-8; besides printable ASCII the font has the arrows → ← ↑ ↓ and ². Characters
 // without a glyph are drawn as '?'.
-#include "host/colormap.hpp"
+#include "host/output/colormap.hpp"
 
 #include <cstdint>
 #include <string>

@@ -1,4 +1,4 @@
-#include "host/image_font.hpp"
+#include "host/output/image_font.hpp"
 
 #include <algorithm>
 #include <array>

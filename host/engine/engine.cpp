@@ -9,11 +9,11 @@
 #include <limits>
 #include <map>
 
-#include "host/basic_method.hpp"
-#include "host/cl_runtime.hpp"
-#include "host/direct_engine.hpp"
-#include "host/direct_reference.hpp"
-#include "host/radiosity.hpp"  // radiosity mode (issue 9)
+#include "host/indirect/basic_method.hpp"
+#include "host/cl/cl_runtime.hpp"
+#include "host/direct/direct_engine.hpp"
+#include "host/direct/direct_reference.hpp"
+#include "host/indirect/radiosity.hpp"  // radiosity mode (issue 9)
 
 namespace luxgrid {
 namespace {

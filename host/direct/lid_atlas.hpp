@@ -7,7 +7,7 @@
 
 #include <vector>
 
-#include "host/device_types.hpp"
+#include "host/cl/device_types.hpp"
 
 namespace luxgrid::detail {
 

@@ -1,4 +1,4 @@
-#include "host/form_factors.hpp"
+#include "host/indirect/form_factors.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -6,7 +6,7 @@
 
 #include <cstddef>
 
-#include "host/opencl.hpp"
+#include "host/cl/opencl.hpp"
 #include "luxgrid_types.h"
 
 namespace luxgrid::detail {
@@ -20,6 +20,11 @@ static_assert(sizeof(lg_luminaire) == 80 && offsetof(lg_luminaire, lid) == 64, "
 static_assert(sizeof(lg_lid) == 64 && offsetof(lg_lid, c_lut_scale) == 40 && offsetof(lg_lid, g_inv_step) == 52,
               "lg_lid layout changed");
 static_assert(sizeof(lg_sensor) == 32, "lg_sensor layout changed");
+static_assert(sizeof(lg_rad_patch) == 48 && offsetof(lg_rad_patch, hi) == 16 && offsetof(lg_rad_patch, axis) == 32 &&
+                  offsetof(lg_rad_patch, side) == 36 && offsetof(lg_rad_patch, area) == 40,
+              "lg_rad_patch layout changed");
+static_assert(sizeof(lg_rad_point) == 48 && offsetof(lg_rad_point, normal) == 16 && offsetof(lg_rad_point, axis) == 32,
+              "lg_rad_point layout changed");
 
 static_assert(LG_FACE_FLOOR == static_cast<int>(Face::floor) && LG_FACE_CEILING == static_cast<int>(Face::ceiling) &&
                   LG_FACE_WALL_X0 == static_cast<int>(Face::wall_x0) && LG_FACE_WALL_X1 == static_cast<int>(Face::wall_x1) &&

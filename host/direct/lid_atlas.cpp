@@ -1,4 +1,4 @@
-#include "host/lid_atlas.hpp"
+#include "host/direct/lid_atlas.hpp"
 
 #include <luxgrid/error.hpp>
 

@@ -1,4 +1,4 @@
-#include "host/image_legend.hpp"
+#include "host/output/image_legend.hpp"
 
 #include <algorithm>
 #include <cmath>

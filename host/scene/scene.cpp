@@ -25,7 +25,7 @@
 #include <sstream>
 #include <string_view>
 
-#include "host/scene_text.hpp"
+#include "host/scene/scene_text.hpp"
 
 namespace luxgrid {
 namespace {

@@ -1,4 +1,4 @@
-#include "host/cl_runtime.hpp"
+#include "host/cl/cl_runtime.hpp"
 
 #include <luxgrid/error.hpp>
 
@@ -7,8 +7,8 @@
 #include <chrono>
 #include <cstdlib>
 
-#include "host/embedded_kernels.hpp"
-#include "host/program_cache.hpp"
+#include "host/cl/embedded_kernels.hpp"
+#include "host/cl/program_cache.hpp"
 
 namespace luxgrid {
 namespace {

@@ -1,9 +1,9 @@
-#include "host/direct_reference.hpp"
+#include "host/direct/direct_reference.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "host/luminaire_frame.hpp"
+#include "host/direct/luminaire_frame.hpp"
 
 namespace luxgrid::detail {
 namespace {

@@ -8,8 +8,8 @@
 
 #include <vector>
 
-#include "host/device_types.hpp"
-#include "host/lid_atlas.hpp"
+#include "host/cl/device_types.hpp"
+#include "host/direct/lid_atlas.hpp"
 
 namespace luxgrid::detail {
 

@@ -8,25 +8,9 @@
 
 namespace luxgrid::detail {
 
-using Mat3 = std::array<std::array<double, 3>, 3>;  // row-major
+using luxgrid::Mat3;
 
-inline Mat3 rotation_matrix(const Vec3& rotation_deg) {
-  const double k = 3.14159265358979323846 / 180.0;
-  const double cx = std::cos(rotation_deg[0] * k), sx = std::sin(rotation_deg[0] * k);
-  const double cy = std::cos(rotation_deg[1] * k), sy = std::sin(rotation_deg[1] * k);
-  const double cz = std::cos(rotation_deg[2] * k), sz = std::sin(rotation_deg[2] * k);
-  const Mat3 rx{{{1, 0, 0}, {0, cx, -sx}, {0, sx, cx}}};
-  const Mat3 ry{{{cy, 0, sy}, {0, 1, 0}, {-sy, 0, cy}}};
-  const Mat3 rz{{{cz, -sz, 0}, {sz, cz, 0}, {0, 0, 1}}};
-  auto mul = [](const Mat3& a, const Mat3& b) {
-    Mat3 c{};
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j)
-        for (int m = 0; m < 3; ++m) c[i][j] += a[i][m] * b[m][j];
-    return c;
-  };
-  return mul(rz, mul(ry, rx));
-}
+inline Mat3 rotation_matrix(const Vec3& rotation_deg) { return luminaire_rotation_matrix(rotation_deg); }
 
 /// Direction d (room frame) expressed in the luminaire frame: R^T d.
 inline Vec3 to_local(const Mat3& r, const Vec3& d) {

@@ -1,0 +1,79 @@
+// summary.json as an object (contract, "Results in OUTDIR"). Part of the core library:
+// embedders and sweeps need the summary without the image stack of luxgrid::io.
+#include <luxgrid/colormap.hpp>
+#include <luxgrid/results.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+namespace luxgrid {
+namespace {
+
+nlohmann::ordered_json summary_object(const Results& r, const ColorScale& scale) {
+  using json = nlohmann::ordered_json;
+  json j;
+  j["format"] = "luxgrid-results/1";
+  j["scene"] = r.scene_name;
+  j["device"] = r.device;
+  j["indirect"] = r.indirect_mode;
+  json refl = json::object();
+  for (const auto& [k, v] : r.reflectance_used) refl[k] = v;
+  j["reflectance_used"] = refl;
+  j["maintenance_factor"] = r.maintenance_factor;
+
+  json surfaces = json::object();
+  for (Surface s : k_all_surfaces) {
+    const SurfaceResult& x = r.surface(s);
+    surfaces[std::string(surface_name(s))] = {{"area_m2", x.area_m2},       {"direct_flux_lm", x.direct_flux_lm},
+                                              {"total_flux_lm", x.total_flux_lm}, {"direct_lux", x.direct_lux},
+                                              {"indirect_lux", x.indirect_lux},   {"mean_lux", x.mean_lux}};
+  }
+  j["surfaces"] = surfaces;
+
+  const WorkplaneMetrics& w = r.workplane;
+  j["workplane"] = {{"mean_lux", w.mean_lux},           {"min_lux", w.min_lux}, {"max_lux", w.max_lux},
+                    {"uniformity_u0", w.uniformity_u0}, {"diversity_ud", w.diversity_ud}, {"nu", w.nu},
+                    {"nv", w.nv}};
+
+  json faces = json::object();
+  for (Face f : k_all_faces) {
+    const FaceResult& x = r.face(f);
+    faces[std::string(face_name(f))] = {{"mean_lux", x.mean_lux}, {"min_lux", x.min_lux},
+                                        {"max_lux", x.max_lux},   {"nu", x.grid.nu},
+                                        {"nv", x.grid.nv},        {"area_m2", x.grid.area_m2()},
+                                        {"direct_flux_lm", x.direct_flux_lm}};
+  }
+  j["faces"] = faces;
+  j["luminaires"] = {{"count", r.luminaire_count}, {"luminaire_lumens", r.luminaire_lumens}};
+  j["utilance"] = r.utilance;
+
+  json sensors = json::array();
+  for (const SensorResult& s : r.sensors) {
+    sensors.push_back({{"name", s.sensor.name},
+                       {"position", s.sensor.position},
+                       {"normal", s.sensor.normal},
+                       {"direct_lux", s.direct_lux},
+                       {"indirect_lux", s.indirect_lux},
+                       {"lux", s.lux()}});
+  }
+  j["sensors"] = sensors;
+  j["color_scale"] = {{"min_lux", scale.min_lux},
+                      {"max_lux", scale.max_lux},
+                      {"tick_step_lux", scale.tick_step},
+                      {"map", k_colormap_name}};
+  const StageTimings& t = r.timing;
+  j["timing_ms"] = {{"total", t.total_ms},         {"upload", t.upload_ms},   {"direct_kernel", t.direct_kernel_ms},
+                    {"reduction", t.reduction_ms}, {"sensors", t.sensors_ms}, {"readback", t.readback_ms},
+                    {"solve", t.solve_ms},         {"indirect", t.indirect_ms}};
+  return j;
+}
+
+
+}  // namespace
+
+std::string results_summary_json(const Results& results) {
+  return summary_object(results, make_color_scale(results)).dump(2) + "\n";
+}
+
+}  // namespace luxgrid
