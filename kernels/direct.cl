@@ -187,7 +187,8 @@ __kernel void lg_direct_near(__constant const lg_face* faces, LG_LUM_SPACE const
 }
 
 /* Work-group partial fluxes of the 9 channels (7 faces, then the frieze and walls bands; a
- * wall texel gives its flux to the bands by the fraction of its area in each). Each work item
+ * wall texel gives its flux to the bands by the fraction of its area in each: the device copy
+ * of WallBands::frieze_length / walls_length in host/scene/wall_bands.hpp). Each work item
  * first sums LG_FLUX_CHUNK consecutive slots in order (PoCL runs this far faster than a
  * local-memory tree over single texels, PLATFORM.md), then the work-group adds the items'
  * sums in local memory in index order. No atomics: bit-identical run to run. */

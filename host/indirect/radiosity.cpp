@@ -16,7 +16,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
-double overlap(double a0, double a1, double b0, double b1) { return std::max(0.0, std::min(a1, b1) - std::max(a0, b0)); }
 
 // 1-D overlaps of the uniform texel cells (n cells of size d) with the patch cuts.
 template <class Overlap>
@@ -27,7 +26,7 @@ std::vector<Overlap> overlaps(int n, double d, const std::vector<double>& cuts) 
     const double a = t * d, b = (t + 1 == n) ? cuts.back() : (t + 1) * d;
     while (k + 2 < cuts.size() && cuts[k + 1] <= a) ++k;
     for (std::size_t p = k; p + 1 < cuts.size() && cuts[p] < b; ++p) {
-      const double len = overlap(a, b, cuts[p], cuts[p + 1]);
+      const double len = interval_overlap(a, b, cuts[p], cuts[p + 1]);
       if (len > 0) out.push_back({t, static_cast<int>(p), len});
     }
   }
@@ -83,7 +82,7 @@ RadiositySolver::RadiositySolver(ClRuntime& runtime, const std::array<FaceGrid, 
   // Exchange matrix on the device, then exact closure by symmetric balancing.
   G_ = device_exchange_matrix(runtime, P, &exchange_ms_);
   raw_closure_defect_ = max_closure_defect(G_, area_);
-  balance_exchange(G_, area_);
+  balance_sweeps_ = balance_exchange(G_, area_, 1e-10, k_balance_max_sweeps);
 
   // Gather nodes per face: the patch centres plus one node just inside each border (never on
   // the edge: a point on an edge sees the adjacent face edge-on). The working plane uses the
@@ -133,7 +132,7 @@ RadiositySolver::RadiositySolver(ClRuntime& runtime, const std::array<FaceGrid, 
         t.band_fraction[static_cast<std::size_t>(b)].resize(static_cast<std::size_t>(g.nv));
         for (int iv = 0; iv < g.nv; ++iv)
           t.band_fraction[static_cast<std::size_t>(b)][static_cast<std::size_t>(iv)] =
-              overlap(iv * g.dv, (iv + 1) * g.dv, planes[b], planes[b + 1]) / g.dv;
+              interval_overlap(iv * g.dv, (iv + 1) * g.dv, planes[b], planes[b + 1]) / g.dv;
       }
     }
   }
@@ -198,9 +197,10 @@ void RadiositySolver::run(const std::vector<float>& direct_lux, RadiosityRun& ou
     GB = y;
   };
   out.patch_radiosity.clear();  // cold start: each update is solved from B = 0
-  out.solve = solve_radiosity(product, G_, area_, rho_, out.patch_direct_lux, out.patch_radiosity, solver, 1e-6, 1000);
+  out.solve = solve_radiosity(product, G_, area_, rho_, out.patch_direct_lux, out.patch_radiosity, solver,
+                              k_radiosity_solve_tolerance, k_radiosity_max_iterations);
+  out.band_rescale_fallbacks = 0;
 
-  const auto t1 = Clock::now();
   const bool zero = std::all_of(out.patch_radiosity.begin(), out.patch_radiosity.end(), [](double v) { return v == 0.0; });
   if (GB.size() != n || zero) G_packed_.apply(out.patch_radiosity, GB);
   out.patch_irradiance_lux.resize(n);
@@ -268,7 +268,8 @@ void RadiositySolver::run(const std::vector<float>& direct_lux, RadiosityRun& ou
             fct += s[x] * t.band_fraction[static_cast<std::size_t>(active[x])][static_cast<std::size_t>(iv)];
           row_factor[static_cast<std::size_t>(iv)] = fct;
         }
-      } else {  // degenerate bands: one factor for the face
+      } else {  // degenerate bands: one factor for the face (reported as a warning)
+        ++out.band_rescale_fallbacks;
         double total = 0, integral = 0;
         for (double v : target) total += v;
         for (double v : row_sum) integral += v;
@@ -294,7 +295,6 @@ void RadiositySolver::run(const std::vector<float>& direct_lux, RadiosityRun& ou
   for (std::size_t s = 0; s < sensor_rows_.size(); ++s)
     for (std::size_t j = 0; j < n; ++j) out.sensor_indirect_lux[s] += sensor_rows_[s][j] * out.patch_radiosity[j];
   out.gather_ms = ms_since(t0) - out.solve.milliseconds;  // everything but the solve
-  (void)t1;
 }
 
 }  // namespace luxgrid::detail

@@ -16,8 +16,14 @@
 #include "host/indirect/linear_solve.hpp"
 #include "host/indirect/patches.hpp"
 #include "host/indirect/radiosity_device.hpp"
+#include "host/scene/wall_bands.hpp"
 
 namespace luxgrid::detail {
+
+/// The iterative solve stops below this relative residual (contract: "below 1e-6").
+inline constexpr double k_radiosity_solve_tolerance = 1e-6;
+/// ... or after this many iterations, which the caller reports as not converged.
+inline constexpr int k_radiosity_max_iterations = 1000;
 
 struct RadiosityReflectances {
   double floor = 0.0, ceiling = 0.0, frieze = 0.0, walls = 0.0;
@@ -33,6 +39,7 @@ struct RadiosityRun {
   double workplane_indirect_flux_lm = 0.0;   ///< exact flux through the working plane from above
   SolveStats solve;
   double gather_ms = 0.0;
+  int band_rescale_fallbacks = 0;  ///< wall faces whose per-band energy rescale was degenerate
 };
 
 /// The geometry stage (patches, exchange matrix, gather operator, sensor rows), built once,
@@ -51,6 +58,8 @@ class RadiositySolver {
   const std::vector<double>& areas() const { return area_; }
   const std::vector<double>& reflectances() const { return rho_; }
   double raw_closure_defect() const { return raw_closure_defect_; }
+  int balance_sweeps() const { return balance_sweeps_; }
+  bool balance_converged() const { return balance_sweeps_ < k_balance_max_sweeps; }
   double precompute_ms() const { return precompute_ms_; }
   double exchange_ms() const { return exchange_ms_; }
   double gather_operator_ms() const { return gather_operator_ms_; }
@@ -86,6 +95,8 @@ class RadiositySolver {
   std::array<FaceTables, k_face_count> tables_;
   std::vector<double> workplane_weight_;  // A_j F_{j -> working plane}
   std::vector<std::vector<double>> sensor_rows_;
+  static constexpr int k_balance_max_sweeps = 100;
+  int balance_sweeps_ = 0;
   double raw_closure_defect_ = 0, precompute_ms_ = 0, exchange_ms_ = 0, gather_operator_ms_ = 0;
 };
 

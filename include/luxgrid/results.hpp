@@ -87,6 +87,16 @@ struct StageTimings {
   double total_ms = 0.0;
 };
 
+/// How the indirect stage solved its system (summary.json "solver").
+struct SolverReport {
+  std::string method = "none";     ///< "none", "basic-lu" (the 4 x 4 LU solve) or "radiosity-pcg"
+  int iterations = 0;              ///< iterations of an iterative method (0 for a direct solve)
+  double relative_residual = 0.0;  ///< ||b - M x||_2 / ||b||_2 of the solved system, after the solve
+  double tolerance = 0.0;          ///< stopping tolerance of an iterative method (0 for a direct solve)
+  bool converged = true;           ///< false when an iterative method stopped above its tolerance
+  std::size_t patches = 0;         ///< radiosity patches (0 in the other modes)
+};
+
 /// Everything one Engine::compute() produces: a plain, copyable value that stays valid after
 /// the engine is gone.
 struct Results {
@@ -102,6 +112,10 @@ struct Results {
   double luminaire_lumens = 0.0;     ///< integrated from the candela tables after scaling (initial)
   double utilance = 0.0;             ///< workplane total flux / luminaire lumens (initial fluxes)
   std::map<std::string, double> reflectance_used;  ///< e.g. {"ceiling":0.7, ..., "workplane":0.2}
+  SolverReport solver;
+  /// Conditions the user should know about (a solve that did not converge, a fallback taken);
+  /// each is also printed by `luxgrid compute` and written to summary.json "warnings".
+  std::vector<std::string> warnings;
   StageTimings timing;
 
   const FaceResult& face(Face f) const { return faces[static_cast<std::size_t>(f)]; }
