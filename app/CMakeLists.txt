@@ -2,7 +2,7 @@ file(GLOB LUXGRID_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cp
 add_executable(luxgrid_cli ${LUXGRID_APP_SOURCES})
 set_target_properties(luxgrid_cli PROPERTIES OUTPUT_NAME luxgrid RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(luxgrid_cli PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(luxgrid_cli PRIVATE luxgrid luxgrid_io CLI11::CLI11 luxgrid_warnings luxgrid_sanitize)
+target_link_libraries(luxgrid_cli PRIVATE luxgrid luxgrid_io CLI11::CLI11 nlohmann_json::nlohmann_json luxgrid_warnings luxgrid_sanitize)
 if(TARGET luxgrid_viewer)
   target_link_libraries(luxgrid_cli PRIVATE luxgrid_viewer)
   target_compile_definitions(luxgrid_cli PRIVATE LUXGRID_HAVE_VIEWER=1)

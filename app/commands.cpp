@@ -22,24 +22,12 @@
 namespace luxgrid::cli {
 namespace {
 
-struct Options {
-  std::string device;
-  std::string photometry_file;
-  bool json = false;
-  std::string scene_file;
-  std::string outdir;
-  bool direct_only = false;
-  std::string indirect;
-  bool quiet = false;
-};
-Options g_opt;
-
-EngineOptions engine_options() {
+EngineOptions engine_options(const ComputeOptions& opt) {
   EngineOptions o;
-  o.device = g_opt.device;
-  o.direct_only = g_opt.direct_only;
-  if (g_opt.indirect == "basic") o.indirect = IndirectMode::basic;
-  if (g_opt.indirect == "radiosity") o.indirect = IndirectMode::radiosity;
+  o.device = opt.device;
+  o.direct_only = opt.direct_only;
+  if (opt.indirect == "basic") o.indirect = IndirectMode::basic;
+  if (opt.indirect == "radiosity") o.indirect = IndirectMode::radiosity;
   return o;
 }
 
@@ -95,24 +83,34 @@ void print_table(const Results& r, const std::string& outdir, const KernelBuildI
               w.mean_lux, w.min_lux, w.max_lux, w.uniformity_u0, w.diversity_ud, w.nu, w.nv);
   std::printf("  luminaires: %d, %.1f lm; utilance %.3f; maintenance factor %.2f\n", r.luminaire_count, r.luminaire_lumens,
               r.utilance, r.maintenance_factor);
+  const SolverReport& sr = r.solver;
+  if (sr.method == "radiosity-pcg") {
+    std::printf("  solver: %s, %zu patches, %d iterations, relative residual %.2g%s\n", sr.method.c_str(), sr.patches,
+                sr.iterations, sr.relative_residual, sr.converged ? "" : " (NOT converged)");
+  } else if (sr.method != "none") {
+    std::printf("  solver: %s, relative residual %.2g\n", sr.method.c_str(), sr.relative_residual);
+  }
   std::printf("  time: %.1f ms for this first update, which includes the device's kernel JIT (kernels %s in %.0f ms)\n", r.timing.total_ms,
               build.from_cache ? "loaded from cache" : "compiled", build.milliseconds);
   std::printf("  results: %s\n", outdir.c_str());
 }
 
-int cmd_compute() {
-  Progress progress(!g_opt.quiet);
-  Scene scene = load_scene(g_opt.scene_file);
-  const std::string outdir = g_opt.outdir.empty() ? "luxgrid-out/" + scene.name : g_opt.outdir;
-  Engine engine(std::move(scene), engine_options());
+int cmd_compute(const ComputeOptions& opt) {
+  Progress progress(!opt.quiet);
+  Scene scene = load_scene(opt.scene_file);
+  const std::string outdir = opt.outdir.empty() ? "luxgrid-out/" + scene.name : opt.outdir;
+  Engine engine(std::move(scene), engine_options(opt));
   const Results results = engine.compute();
   write_results(results, outdir);
   print_table(results, outdir, engine.kernel_build());
+  for (const std::string& w : results.warnings) std::fprintf(stderr, "luxgrid: warning: %s\n", w.c_str());
   return 0;
 }
 
 int cmd_devices() {
-  const auto devices = list_devices();
+  std::vector<std::string> warnings;
+  const auto devices = list_devices(&warnings);
+  for (const std::string& w : warnings) std::cerr << "luxgrid: warning: " << w << "\n";
   if (devices.empty()) {
     std::cerr << "luxgrid: error: no OpenCL platform is installed (run scripts/setup, which installs PoCL, the CPU OpenCL driver)\n";
     return 1;
@@ -131,38 +129,41 @@ int cmd_devices() {
   return 0;
 }
 
-int cmd_photometry() {
-  const Photometry p = read_photometry_file(g_opt.photometry_file);
-  std::cout << (g_opt.json ? photometry_to_json(p) : photometry_to_text(p)) << "\n";
+int cmd_photometry(const PhotometryOptions& opt) {
+  const Photometry p = read_photometry_file(opt.file);
+  std::cout << (opt.json ? photometry_to_json(p) : photometry_to_text(p)) << "\n";
   return 0;
 }
 
 }  // namespace
 
-void register_commands(CLI::App& app) {
+void register_commands(CommandLine& cl) {
+  CLI::App& app = cl.app;
   app.add_subcommand("devices", "List OpenCL platforms and devices");
   auto* photometry = app.add_subcommand("photometry", "Print what an IES or EULUMDAT file holds");
-  photometry->add_option("FILE", g_opt.photometry_file, "IES (.ies) or EULUMDAT (.ldt) file")->required();
-  photometry->add_flag("--json", g_opt.json, "Print the contract's JSON object");
+  photometry->add_option("FILE", cl.photometry.file, "IES (.ies) or EULUMDAT (.ldt) file")->required();
+  photometry->add_flag("--json", cl.photometry.json, "Print the JSON object of docs/formats.md");
 
+  ComputeOptions& c = cl.compute;
   auto* compute = app.add_subcommand("compute", "Compute a scene and write the result files");
-  compute->add_option("SCENE", g_opt.scene_file, "Scene file (luxgrid-scene/1 JSON)")->required();
-  compute->add_option("-o,--output", g_opt.outdir, "Output folder (default ./luxgrid-out/<scene name>/)");
-  compute->add_option("--device", g_opt.device, "OpenCL device: index, cpu, gpu or part of the name (default $LUXGRID_DEVICE, else first GPU)");
-  compute->add_flag("--direct-only", g_opt.direct_only, "Direct illuminance only (every indirect figure 0)");
-  compute->add_option("--indirect", g_opt.indirect, "Override the scene's indirect mode")->check(CLI::IsMember({"basic", "radiosity"}));
-  compute->add_flag("-q,--quiet", g_opt.quiet, "No progress indication on stderr");
+  compute->add_option("SCENE", c.scene_file, "Scene file (luxgrid-scene/1 JSON, see docs/formats.md)")->required();
+  compute->add_option("-o,--output", c.outdir, "Output folder (default ./luxgrid-out/<scene name>/)");
+  compute->add_option("--device", c.device, "OpenCL device: index, cpu, gpu or part of the name (default $LUXGRID_DEVICE, else first GPU)");
+  compute->add_flag("--direct-only", c.direct_only, "Direct illuminance only (every indirect figure 0)");
+  compute->add_option("--indirect", c.indirect, "Override the scene's indirect mode")->check(CLI::IsMember({"basic", "radiosity"}));
+  compute->add_flag("-q,--quiet", c.quiet, "No progress indication on stderr");
 
-  register_bench_command(app);
-  register_view_command(app);
+  register_bench_command(app, cl.bench);
+  register_view_command(app, cl.view);
 }
 
-int run_selected(CLI::App& app) {
+int run_selected(CommandLine& cl) {
+  const CLI::App& app = cl.app;
   if (app.got_subcommand("devices")) return cmd_devices();
-  if (app.got_subcommand("photometry")) return cmd_photometry();
-  if (app.got_subcommand("compute")) return cmd_compute();
-  if (app.got_subcommand("bench")) return run_bench_command();
-  if (app.got_subcommand("view")) return run_view_command();
+  if (app.got_subcommand("photometry")) return cmd_photometry(cl.photometry);
+  if (app.got_subcommand("compute")) return cmd_compute(cl.compute);
+  if (app.got_subcommand("bench")) return run_bench_command(cl.bench);
+  if (app.got_subcommand("view")) return run_view_command(cl.view);
   return 2;
 }
 

@@ -1,9 +1,40 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include <string>
+
+#include "app/bench_command.hpp"
+#include "app/view_command.hpp"
+
 namespace luxgrid::cli {
-/// Adds every subcommand and its options to `app`.
-void register_commands(CLI::App& app);
+
+struct PhotometryOptions {
+  std::string file;
+  bool json = false;
+};
+
+struct ComputeOptions {
+  std::string scene_file;
+  std::string outdir;
+  std::string device;
+  bool direct_only = false;
+  std::string indirect;
+  bool quiet = false;
+};
+
+/// The parser and every subcommand's options: one object owned by main(), no globals.
+struct CommandLine {
+  explicit CommandLine(const std::string& description) : app(description) {}
+  CLI::App app;
+  PhotometryOptions photometry;
+  ComputeOptions compute;
+  BenchOptions bench;
+  ViewOptions view;
+};
+
+/// Adds every subcommand and its options to `cl.app`.
+void register_commands(CommandLine& cl);
 /// Runs the subcommand that was parsed; returns the exit status. Throws luxgrid::Error.
-int run_selected(CLI::App& app);
+int run_selected(CommandLine& cl);
+
 }  // namespace luxgrid::cli

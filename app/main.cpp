@@ -10,10 +10,12 @@
 #include "app/commands.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"luxgrid: direct illuminance on OpenCL and CIE Basic Method interreflections for rectangular rooms"};
+  luxgrid::cli::CommandLine cl("luxgrid: direct illuminance on OpenCL and CIE Basic Method interreflections for rectangular rooms");
+  CLI::App& app = cl.app;
+  app.footer("Formats of scene files, result files and --json output: docs/formats.md");
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Show help for every subcommand");
-  luxgrid::cli::register_commands(app);
+  luxgrid::cli::register_commands(cl);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -26,7 +28,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    return luxgrid::cli::run_selected(app);
+    return luxgrid::cli::run_selected(cl);
   } catch (const luxgrid::Error& e) {
     std::cerr << "luxgrid: error: " << e.what() << "\n";
     return e.exit_code();

@@ -13,17 +13,6 @@
 namespace luxgrid::cli {
 namespace {
 
-struct ViewOptions {
-  std::string scene_file;
-  std::string device;
-  std::string screenshot;
-  std::string probes;
-  std::string size = "1280x800";
-  int benchmark_drag = 0;
-  bool inside = false;
-  bool isolux = false;
-};
-ViewOptions g_view;
 
 #ifdef LUXGRID_HAVE_VIEWER
 constexpr int k_min_size = 64;
@@ -48,30 +37,30 @@ void parse_size(const std::string& text, int& width, int& height) {
 
 }  // namespace
 
-void register_view_command(CLI::App& app) {
+void register_view_command(CLI::App& app, ViewOptions& opt) {
   auto* view = app.add_subcommand("view", "Open the interactive viewer (drag luminaires, live recompute)");
-  view->add_option("SCENE", g_view.scene_file, "Scene file (luxgrid-scene/1 JSON)")->required();
-  view->add_option("--device", g_view.device, "OpenCL device: index, cpu, gpu or part of the name (default $LUXGRID_DEVICE, else first GPU)");
-  view->add_option("--screenshot", g_view.screenshot, "Render one frame after one compute, write it to this PNG and exit");
-  view->add_option("--size", g_view.size, "Window size WxH in pixels (default 1280x800)");
+  view->add_option("SCENE", opt.scene_file, "Scene file (luxgrid-scene/1 JSON)")->required();
+  view->add_option("--device", opt.device, "OpenCL device: index, cpu, gpu or part of the name (default $LUXGRID_DEVICE, else first GPU)");
+  view->add_option("--screenshot", opt.screenshot, "Render one frame after one compute, write it to this PNG and exit");
+  view->add_option("--size", opt.size, "Window size WxH in pixels (default 1280x800)");
   // Hidden: for the screenshot test and for measuring the drag update time.
-  view->add_option("--screenshot-probes", g_view.probes, "")->group("");
-  view->add_option("--benchmark-drag", g_view.benchmark_drag, "")->group("")->check(CLI::Range(1, 1000000));
-  view->add_flag("--inside", g_view.inside, "Start with the view from inside the room (the panel's 'switch view')");
-  view->add_flag("--isolux", g_view.isolux, "Start with the isolux lines shown");
+  view->add_option("--screenshot-probes", opt.probes, "")->group("");
+  view->add_option("--benchmark-drag", opt.benchmark_drag, "")->group("")->check(CLI::Range(1, 1000000));
+  view->add_flag("--inside", opt.inside, "Start with the view from inside the room (the panel's 'switch view')");
+  view->add_flag("--isolux", opt.isolux, "Start with the isolux lines shown");
 }
 
-int run_view_command() {
+int run_view_command([[maybe_unused]] const ViewOptions& opt) {
 #ifdef LUXGRID_HAVE_VIEWER
   viewer::ViewerOptions o;
-  parse_size(g_view.size, o.width, o.height);
-  o.scene_path = g_view.scene_file;
-  o.device = g_view.device;
-  o.screenshot_path = g_view.screenshot;
-  o.probes_path = g_view.probes;
-  o.benchmark_drag = g_view.benchmark_drag;
-  o.inside_view = g_view.inside;
-  o.isolux = g_view.isolux;
+  parse_size(opt.size, o.width, o.height);
+  o.scene_path = opt.scene_file;
+  o.device = opt.device;
+  o.screenshot_path = opt.screenshot;
+  o.probes_path = opt.probes;
+  o.benchmark_drag = opt.benchmark_drag;
+  o.inside_view = opt.inside;
+  o.isolux = opt.isolux;
   return viewer::run_viewer(o);
 #else
   throw RuntimeError("this build has no viewer (configure with -DLUXGRID_BUILD_VIEWER=ON)");

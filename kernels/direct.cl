@@ -3,11 +3,14 @@
  *
  * A texel's value is the mean illuminance over its cell (contract). Far from a source
  * (s/r < LG_NEAR_FIELD_RATIO, s the larger cell side, r the distance to the cell centre) the
- * centre value I cos(theta) / r^2 is within 0.1 % of the mean. Nearer, the cell is cut into
- * n x n sub-cells and E = sum I(sub-cell centre) * Omega(sub-cell) / cell area, where Omega is
- * the exact solid angle of the sub-cell (two triangles, Van Oosterom and Strackee 1983). For an
- * isotropic source this is exact for any n, so face fluxes stay right even for a source a few
- * millimetres from a wall (docs/direct.md).
+ * centre value I cos(theta) / r^2 times a second-order mean of the geometric term stands for
+ * the mean. The curvature of the intensity itself across the cell is not corrected, so a
+ * narrow beam on coarse cells errs by more than 0.1 % (docs/direct.md has measured figures).
+ * Nearer, the cell is cut into n x n sub-cells and E = sum I(sub-cell centre) * Omega(sub-cell)
+ * / cell area, where Omega is the exact solid angle of the sub-cell (two triangles, Van
+ * Oosterom and Strackee 1983); for an isotropic source that sum is exact for any n. The near
+ * pass adds (near - far) to the far value, and float cancellation limits its accuracy within
+ * a few millimetres of a face (docs/direct.md).
  *
  * Two kernels share that rule: lg_direct_far evaluates every texel with the centre formula in
  * a branch-free loop (so CPU devices can vectorise across work items), then lg_direct_near
@@ -34,12 +37,14 @@ LG_INLINE float lg_rectangle_solid_angle(float x0, float x1, float y0, float y1,
 }
 
 /* Second-order correction of the geometric factor h / r^3 over a cell of du x dv whose centre
- * is offset (a, b) in-plane from the source's foot point (LG_NEAR_FIELD_RATIO comment). */
+ * is offset (a, b) in-plane from the source's foot point (LG_NEAR_FIELD_RATIO comment).
+ * Device copy of far_cell_mean_factor in host/direct/cell_mean_rule.hpp. */
 LG_INLINE float lg_cell_mean_factor(float a, float b, float r2, float du, float dv) {
   return 1.0f + (du * du * (5.0f * a * a - r2) + dv * dv * (5.0f * b * b - r2)) / (8.0f * r2 * r2);
 }
 
-/* True when the cell (larger side s) is in the near field of a source at squared distance r2. */
+/* True when the cell (larger side s) is in the near field of a source at squared distance r2.
+ * Device copy of is_near_field in host/direct/cell_mean_rule.hpp. */
 LG_INLINE bool lg_is_near(float s, float r2) {
   return s * s >= (LG_NEAR_FIELD_RATIO * LG_NEAR_FIELD_RATIO) * r2;
 }

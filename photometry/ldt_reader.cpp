@@ -71,8 +71,9 @@ Photometry parse_ldt(std::string_view bytes, const std::string& file_name) {
   p.format = "EULUMDAT";
   p.photometric_type = 'C';
 
-  const long long ityp = L.integer(2, "Ityp");
-  if (ityp < 0 || ityp > 3) L.fail(2, "Ityp must be 0..3, found " + std::to_string(ityp));
+  // Ityp (the luminaire's symmetry type) is checked but not needed: Isym says what is stored.
+  if (const long long ityp = L.integer(2, "Ityp"); ityp < 0 || ityp > 3)
+    L.fail(2, "Ityp must be 0..3, found " + std::to_string(ityp));
   const long long isym = L.integer(3, "Isym");
   if (isym < 0 || isym > 4) L.fail(3, "Isym must be 0..4, found " + std::to_string(isym));
   const long long mc = L.integer(4, "Mc (the number of C planes)");
@@ -240,7 +241,6 @@ Photometry parse_ldt(std::string_view bytes, const std::string& file_name) {
                            " % the intensities integrate to");
     }
   }
-  (void)ityp;
   return p;
 }
 

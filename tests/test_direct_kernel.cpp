@@ -1,4 +1,4 @@
-// Kernel-level tests of the direct stage against independent references (issue 4, item 6).
+// Kernel-level tests of the direct stage against independent references.
 #include <gtest/gtest.h>
 
 #include <luxgrid/photometry.hpp>

@@ -199,5 +199,73 @@ TEST_F(EnginePath, RadiosityPatchBudgetIsCheckedBeforeAllocation) {
   }
 }
 
+// An invalid scene is refused before any device work: with a device spec that matches no
+// device, the error still names the scene's JSON pointer, not the device.
+TEST(EngineValidation, BadSceneFailsBeforeTheDeviceIsOpened) {
+  EngineOptions options;
+  options.device = "no-such-device-anywhere";
+  Scene s = cie_cube(0.5);
+  s.texel_size = -1.0;
+  try {
+    Engine engine(s, options);
+    FAIL() << "a negative texel size must be refused";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("/texel_size"), std::string::npos) << msg;
+    EXPECT_EQ(msg.find("--device"), std::string::npos) << msg;
+  }
+  s = cie_cube(0.5);
+  s.room = {20.0, 15.0, 4.0};
+  s.luminaires[0].position = {10.0, 7.0, 2.0};
+  s.indirect = IndirectMode::radiosity;
+  s.patch_size = 0.01;
+  try {
+    Engine engine(s, options);
+    FAIL() << "the patch budget must be checked before the device";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/patch_size"), std::string::npos) << e.what();
+  }
+  // The same valid scene reaches the device lookup, which then fails on the spec.
+  try {
+    Engine engine(cie_cube(0.5), options);
+    FAIL() << "no device matches the spec";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--device"), std::string::npos) << e.what();
+  }
+}
+
+// The solver report: the Basic Method's 4 x 4 LU solve leaves only rounding in its residual;
+// the radiosity PCG stops below the contract's 1e-6, and its patch count is the texel rule's
+// count over the cube's faces (6 faces of 4 x 4 m at 0.5 m: 6 * 8 * 8 = 384; the wall rows are
+// cut at the luminaire plane z = 2, which is a patch boundary anyway).
+TEST_F(EnginePath, SolverReportsItsResidualAndIterations) {
+  Scene s = cie_cube(0.5);
+  {
+    Engine engine(s);
+    const Results r = engine.compute();
+    EXPECT_EQ(r.solver.method, "basic-lu");
+    EXPECT_LT(r.solver.relative_residual, 1e-12);
+    EXPECT_TRUE(r.solver.converged);
+    EXPECT_TRUE(r.warnings.empty());
+  }
+  s.indirect = IndirectMode::radiosity;
+  s.patch_size = 0.5;
+  {
+    Engine engine(s);
+    const Results r = engine.compute();
+    EXPECT_EQ(r.solver.method, "radiosity-pcg");
+    EXPECT_EQ(r.solver.patches, 384u);
+    EXPECT_GT(r.solver.iterations, 0);
+    EXPECT_LT(r.solver.relative_residual, 1e-6);
+    EXPECT_EQ(r.solver.tolerance, 1e-6);
+    EXPECT_TRUE(r.solver.converged);
+    EXPECT_TRUE(r.warnings.empty());
+  }
+  EngineOptions direct_only;
+  direct_only.direct_only = true;
+  Engine engine(s, direct_only);
+  EXPECT_EQ(engine.compute().solver.method, "none");
+}
+
 }  // namespace
 }  // namespace luxgrid

@@ -71,7 +71,7 @@ TEST(LidAtlas, ShelvesPackWithinTheImageLimits) {
   EXPECT_EQ(atlas.lids[2].atlas_x, 0);  // third block starts a new shelf
   EXPECT_EQ(atlas.lids[2].atlas_y, 181);
   for (int k = 0; k < 3; ++k) expect_lookup_matches_model(big, atlas, k);
-  EXPECT_THROW(detail::build_lid_atlas({&big, &big, &big, &big, &big}, 800, 400), InputError);
+  EXPECT_THROW(detail::build_lid_atlas({&big, &big, &big, &big, &big}, 800, 400), detail::AtlasTooLarge);  // a device limit: RuntimeError, exit 1
 }
 
 TEST(LidAtlas, StepsBelowTheLutResolutionAreRefused) {

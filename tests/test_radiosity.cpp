@@ -1,4 +1,4 @@
-// The radiosity mode (issue 9) against independent references: the device form factors
+// The radiosity mode against independent references: the device form factors
 // against the double closed forms (host/form_factors.hpp), closure and reciprocity, a
 // two-patch closed form, CIE 171 TC 5.8 on face means, energy balance, agreement with the Basic
 // Method where it is exact, convergence as the patch size halves, the floor cavity by hand,
@@ -281,7 +281,6 @@ TEST_F(RadiosityDevice, EnergyBalanceWithDistinctBands) {
     }
   }
   EXPECT_NEAR(absorbed / mf, r.luminaire_lumens, 1e-3 * r.luminaire_lumens);
-  (void)H;
   // The bands' indirect flux split by area adds up to the faces' flux.
   double wall_ind = 0, band_ind = r.surface(Surface::frieze).total_flux_lm - r.surface(Surface::frieze).direct_flux_lm +
                                   r.surface(Surface::walls).total_flux_lm - r.surface(Surface::walls).direct_flux_lm;

@@ -222,6 +222,11 @@ TEST(ResultsWriter, SummaryJsonHasEveryContractKey) {
   EXPECT_EQ(j.at("reflectance_used").at("workplane").get<double>(), 0.19);
   EXPECT_EQ(j.at("reflectance_used").at("ceiling").get<double>(), 0.7);
   EXPECT_EQ(j.at("maintenance_factor").get<double>(), 0.8);
+  EXPECT_EQ(j.at("solver").at("method"), "none");
+  EXPECT_EQ(j.at("solver").at("iterations").get<int>(), 0);
+  EXPECT_TRUE(j.at("solver").at("converged").get<bool>());
+  EXPECT_FALSE(j.contains("radiosity")) << "only in radiosity mode";
+  EXPECT_EQ(j.at("warnings"), json::array());
 
   const char* surfaces[] = {"ceiling", "frieze", "walls", "workplane"};
   for (int s = 0; s < 4; ++s) {
@@ -403,10 +408,11 @@ TEST(ResultsWriter, PngShowsTheFaceOnTheSharedScaleWithAMonotonicLegend) {
     const std::string name(luxgrid::face_name(d.face));
     const Image img = read_image(out / (name + ".png"), false);
     luxgrid::detail::FacePngLayout lay;
-    (void)luxgrid::detail::render_face_png(r.face(d.face), scale, &lay);
+    const luxgrid::detail::Canvas canvas = luxgrid::detail::render_face_png(r.face(d.face), scale, &lay);
     ASSERT_EQ(img.channels, 3) << name;
     EXPECT_EQ(img.format, OIIO::TypeDesc::UINT8) << name;
     EXPECT_EQ(img.width, lay.canvas_width) << name;
+    EXPECT_EQ(canvas.width(), lay.canvas_width) << name;
     EXPECT_EQ(img.height, lay.canvas_height) << name;
     EXPECT_GE(std::max(lay.image_width, lay.image_height), 400) << name;
     EXPECT_GT(lay.bar_x, lay.image_x + lay.image_width) << name << ": the legend sits right of the map";

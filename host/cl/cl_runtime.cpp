@@ -37,7 +37,9 @@ struct FoundDevice {
   cl::Device device;
 };
 
-std::vector<FoundDevice> enumerate() {
+// Every device of every platform. A platform or device whose query fails is skipped with a
+// warning (one line naming it and the OpenCL status), never silently.
+std::vector<FoundDevice> enumerate(std::vector<std::string>* warnings) {
   std::vector<FoundDevice> found;
   std::vector<cl::Platform> platforms;
   try {
@@ -45,29 +47,46 @@ std::vector<FoundDevice> enumerate() {
   } catch (const cl::Error&) {
     return found;  // CL_PLATFORM_NOT_FOUND_KHR: no ICD installed
   }
-  for (auto& platform : platforms) {
+  const auto warn = [&](const std::string& text) {
+    if (warnings) warnings->push_back(text);
+  };
+  for (std::size_t pi = 0; pi < platforms.size(); ++pi) {
+    cl::Platform& platform = platforms[pi];
+    std::string platform_name = "platform " + std::to_string(pi);
     std::vector<cl::Device> devices;
     try {
+      platform_name = trim(platform.getInfo<CL_PLATFORM_NAME>());
       platform.getDevices(CL_DEVICE_TYPE_ALL, &devices);
-    } catch (const cl::Error&) {
-      continue;  // a platform without devices
+    } catch (const cl::Error& e) {
+      // CL_DEVICE_NOT_FOUND is a platform without devices (an ICD left installed), not a failure.
+      if (e.err() != CL_DEVICE_NOT_FOUND) {
+        warn("OpenCL " + platform_name + ": listing its devices failed with " + detail::cl_status_name(e.err()) +
+             "; skipped");
+      }
+      continue;
     }
-    for (auto& d : devices) {
-      FoundDevice f;
-      f.device = d;
-      f.info.index = static_cast<int>(found.size());
-      f.info.name = trim(d.getInfo<CL_DEVICE_NAME>());
-      f.info.platform = trim(platform.getInfo<CL_PLATFORM_NAME>());
-      f.info.vendor = trim(d.getInfo<CL_DEVICE_VENDOR>());
-      f.info.type = type_name(d.getInfo<CL_DEVICE_TYPE>());
-      f.info.opencl_version = trim(d.getInfo<CL_DEVICE_VERSION>());
-      f.info.opencl_c_version = trim(d.getInfo<CL_DEVICE_OPENCL_C_VERSION>());
-      f.info.driver_version = trim(d.getInfo<CL_DRIVER_VERSION>());
-      f.info.platform_version = trim(platform.getInfo<CL_PLATFORM_VERSION>());
-      f.info.compute_units = d.getInfo<CL_DEVICE_MAX_COMPUTE_UNITS>();
-      f.info.global_mem_bytes = d.getInfo<CL_DEVICE_GLOBAL_MEM_SIZE>();
-      f.info.image_support = d.getInfo<CL_DEVICE_IMAGE_SUPPORT>() == CL_TRUE;
-      found.push_back(std::move(f));
+    for (std::size_t di = 0; di < devices.size(); ++di) {
+      cl::Device& d = devices[di];
+      try {
+        FoundDevice f;
+        f.device = d;
+        f.info.index = static_cast<int>(found.size());
+        f.info.name = trim(d.getInfo<CL_DEVICE_NAME>());
+        f.info.platform = platform_name;
+        f.info.vendor = trim(d.getInfo<CL_DEVICE_VENDOR>());
+        f.info.type = type_name(d.getInfo<CL_DEVICE_TYPE>());
+        f.info.opencl_version = trim(d.getInfo<CL_DEVICE_VERSION>());
+        f.info.opencl_c_version = trim(d.getInfo<CL_DEVICE_OPENCL_C_VERSION>());
+        f.info.driver_version = trim(d.getInfo<CL_DRIVER_VERSION>());
+        f.info.platform_version = trim(platform.getInfo<CL_PLATFORM_VERSION>());
+        f.info.compute_units = d.getInfo<CL_DEVICE_MAX_COMPUTE_UNITS>();
+        f.info.global_mem_bytes = d.getInfo<CL_DEVICE_GLOBAL_MEM_SIZE>();
+        f.info.image_support = d.getInfo<CL_DEVICE_IMAGE_SUPPORT>() == CL_TRUE;
+        found.push_back(std::move(f));
+      } catch (const cl::Error& e) {
+        warn("OpenCL " + platform_name + ", device " + std::to_string(di) + ": querying it failed with " +
+             detail::cl_status_name(e.err()) + "; skipped");
+      }
     }
   }
   return found;
@@ -75,9 +94,9 @@ std::vector<FoundDevice> enumerate() {
 
 }  // namespace
 
-std::vector<DeviceInfo> list_devices() {
+std::vector<DeviceInfo> list_devices(std::vector<std::string>* warnings) {
   std::vector<DeviceInfo> out;
-  for (auto& f : enumerate()) out.push_back(f.info);
+  for (auto& f : enumerate(warnings)) out.push_back(f.info);
   return out;
 }
 
@@ -160,7 +179,7 @@ void rethrow_cl_error(const cl::Error& e, const std::string& device_name, const 
 }
 
 ClRuntime::ClRuntime(const std::string& spec) {
-  auto found = enumerate();
+  auto found = enumerate(&warnings_);
   std::vector<DeviceInfo> infos;
   for (auto& f : found) infos.push_back(f.info);
   const int index = choose_device(infos, spec);

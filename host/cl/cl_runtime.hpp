@@ -33,6 +33,8 @@ class ClRuntime {
   cl::Context& context() { return context_; }
   cl::CommandQueue& queue() { return queue_; }
   cl::Device& device() { return device_; }
+  /// Platforms or devices skipped while looking for this one (see list_devices).
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
   /// Builds a program from embedded kernel files (concatenated in order, e.g. the shared
   /// header then the kernel). Uses the binary cache unless disabled. Throws DeviceError with
@@ -48,6 +50,7 @@ class ClRuntime {
   cl::Device device_;
   cl::Context context_;
   cl::CommandQueue queue_;
+  std::vector<std::string> warnings_;
 };
 
 /// Wraps a cl::Error into a DeviceError whose message names the device and the call.

@@ -6,6 +6,7 @@
 #include <chrono>
 
 #include "host/cl/device_quirks.hpp"
+#include "host/direct/cell_mean_rule.hpp"
 #include "host/direct/luminaire_frame.hpp"
 
 #include <cmath>
@@ -14,6 +15,15 @@
 
 namespace luxgrid::detail {
 namespace {
+
+bool supports_r_float_images(const cl::Context& context) {
+  std::vector<cl::ImageFormat> formats;
+  context.getSupportedImageFormats(CL_MEM_READ_ONLY, CL_MEM_OBJECT_IMAGE2D, &formats);
+  for (const cl::ImageFormat& f : formats)
+    if (f.image_channel_order == CL_R && f.image_channel_data_type == CL_FLOAT) return true;
+  return false;
+}
+
 
 double event_ms(const cl::Event& e) {
   const auto start = e.getProfilingInfo<CL_PROFILING_COMMAND_START>();
@@ -89,20 +99,29 @@ DirectEngine::DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face
   try {
     cl::Device& dev = runtime.device();
     lid_image_ = path.lid_in_image.value_or(!image_reads_are_slow(runtime.info()));
-    if (lid_image_ && !runtime.info().image_support) lid_image_ = false;
-    int max_w = 1 << 15, max_h = 1 << 15;
+    // CL_R / CL_FLOAT images are optional in OpenCL 1.2: without them the atlas goes into a
+    // buffer with the same layout (same lookup, same values).
+    if (lid_image_ && !(runtime.info().image_support && supports_r_float_images(runtime.context()))) lid_image_ = false;
+    constexpr int k_buffer_atlas_max = 1 << 15;
     if (lid_image_) {
-      max_w = static_cast<int>(std::min<std::size_t>(dev.getInfo<CL_DEVICE_IMAGE2D_MAX_WIDTH>(), 1 << 15));
-      max_h = static_cast<int>(std::min<std::size_t>(dev.getInfo<CL_DEVICE_IMAGE2D_MAX_HEIGHT>(), 1 << 15));
+      const int max_w = static_cast<int>(std::min<std::size_t>(dev.getInfo<CL_DEVICE_IMAGE2D_MAX_WIDTH>(), k_buffer_atlas_max));
+      const int max_h = static_cast<int>(std::min<std::size_t>(dev.getInfo<CL_DEVICE_IMAGE2D_MAX_HEIGHT>(), k_buffer_atlas_max));
+      try {
+        atlas_ = build_lid_atlas(distributions, max_w, max_h);
+      } catch (const AtlasTooLarge&) {
+        lid_image_ = false;  // larger than the device's images: the buffer path has no such limit
+      }
     }
-    atlas_ = build_lid_atlas(distributions, max_w, max_h);
+    if (!lid_image_) atlas_ = build_lid_atlas(distributions, k_buffer_atlas_max, k_buffer_atlas_max);
 
     // Luminaires go to constant memory when they fit beside the face and LID tables.
     const std::size_t constant_bytes = dev.getInfo<CL_DEVICE_MAX_CONSTANT_BUFFER_SIZE>();
     const std::size_t tables = faces_.size() * sizeof(lg_face) + atlas_.lids.size() * sizeof(lg_lid);
     if (tables + 1024 > constant_bytes) {
-      throw InputError("the scene has " + std::to_string(atlas_.lids.size()) +
-                       " different photometry files, more than the device's constant memory holds");
+      // A device limit, not bad input: the same scene runs on a device with more constant memory.
+      throw RuntimeError(device + ": the scene's " + std::to_string(atlas_.lids.size()) +
+                         " different photometry files need more constant memory than the device has (" +
+                         std::to_string(constant_bytes) + " bytes)");
     }
     luminaires_constant_ = tables + luminaire_capacity_ * sizeof(lg_luminaire) + 1024 <= constant_bytes;
     program_ = runtime.build_program(direct_program_files(), direct_program_options(luminaires_constant_, lid_image_),
@@ -196,17 +215,16 @@ void DirectEngine::set_luminaires(const std::vector<LuminaireInstance>& luminair
   update_near_texels();
 }
 
-// Lists every texel for which some luminaire is in the near field (s/r >= LG_NEAR_FIELD_RATIO,
-// r to the cell centre). The host test is looser than the kernel's by 1 %, so the list is a
+// Lists every texel for which some luminaire is in the near field (is_near_field, r to the
+// cell centre). The host test is looser than the kernel's by 1 % in distance, so the list is a
 // superset: a listed texel that is in fact far gets the same centre value from the full rule.
 void DirectEngine::update_near_texels() {
   near_texels_.clear();
-  const double ratio = LG_NEAR_FIELD_RATIO;
   for (const lg_luminaire& l : luminaires_) {
     const double lx = l.position.s[0], ly = l.position.s[1], lz = l.position.s[2];
     for (const lg_face& f : faces_) {
       const double s = std::max(f.du, f.dv);
-      const double reach2 = (s / ratio) * (s / ratio) * 1.02;
+      const double reach2 = near_field_reach2(s) * 1.02;
       const double ox = lx - f.origin.s[0], oy = ly - f.origin.s[1], oz = lz - f.origin.s[2];
       const double h = ox * f.normal.s[0] + oy * f.normal.s[1] + oz * f.normal.s[2];
       if (h <= 0.0 || h * h >= reach2) continue;

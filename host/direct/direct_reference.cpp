@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "host/direct/cell_mean_rule.hpp"
 #include "host/direct/luminaire_frame.hpp"
 
 namespace luxgrid::detail {
@@ -30,8 +31,7 @@ Real rectangle_solid_angle(Real x0, Real x1, Real y0, Real y1, Real h) {
   return Real(2) * (std::atan2(num, den1) + std::atan2(num, den2));
 }
 
-// Mean illuminance over one cell (kernels/direct.cl: lg_far_illuminance or lg_near_illuminance
-// by lg_is_near), for any Real and any intensity lookup `intensity(point)` (direction from the
+// Mean illuminance over one cell by the far/near rule (host/direct/cell_mean_rule.hpp), for any Real and any intensity lookup `intensity(point)` (direction from the
 // luminaire at `lp`).
 template <class Real, class Intensity>
 Real cell_illuminance(const V3<Real>& lp, const V3<Real>& corner, const V3<Real>& u, const V3<Real>& v,
@@ -42,15 +42,12 @@ Real cell_illuminance(const V3<Real>& lp, const V3<Real>& corner, const V3<Real>
   const V3<Real> d = centre - lp;
   const Real r2 = d.dot(d);
   const Real s = std::max(du, dv);
-  const Real ratio = static_cast<Real>(LG_NEAR_FIELD_RATIO);
-  if (s * s < ratio * ratio * r2) {
+  if (!is_near_field(s, r2)) {
     const Real r = std::sqrt(r2);
-    const Real a = d.dot(u), b = d.dot(v);
-    const Real mean = Real(1) + (du * du * (Real(5) * a * a - r2) + dv * dv * (Real(5) * b * b - r2)) / (Real(8) * r2 * r2);
+    const Real mean = far_cell_mean_factor(d.dot(u), d.dot(v), r2, du, dv);
     return intensity(centre) * h / (r2 * r) * mean;
   }
-  const int n_sub = std::min(static_cast<int>(std::ceil(static_cast<Real>(LG_SUBCELLS_PER_RATIO) * s / std::sqrt(r2))),
-                             LG_MAX_SUBCELLS);
+  const int n_sub = near_subcell_count(s, r2);
   const V3<Real> foot = lp - n * h;
   const Real a = (foot - corner).dot(u), b = (foot - corner).dot(v);
   const Real sx = du / Real(n_sub), sy = dv / Real(n_sub);

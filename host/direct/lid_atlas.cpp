@@ -62,9 +62,9 @@ LidAtlas build_lid_atlas(const std::vector<const Photometry*>& distributions, in
       throw InputError(p->file + ": intensity table is not a complete C x gamma grid");
     }
     if (nc > max_width || ng > max_height) {
-      throw InputError(p->file + ": " + std::to_string(nc) + " x " + std::to_string(ng) +
-                       " angles exceed the device's image size (" + std::to_string(max_width) + " x " +
-                       std::to_string(max_height) + ")");
+      throw AtlasTooLarge(p->file + ": " + std::to_string(nc) + " x " + std::to_string(ng) +
+                          " angles exceed the atlas size (" + std::to_string(max_width) + " x " +
+                          std::to_string(max_height) + ")");
     }
     if (shelf_x + nc > max_width) {
       shelf_y += shelf_h;
@@ -85,9 +85,9 @@ LidAtlas build_lid_atlas(const std::vector<const Photometry*>& distributions, in
   }
   const int height = std::max(1, shelf_y + shelf_h);
   if (height > max_height) {
-    throw InputError("the scene's " + std::to_string(distributions.size()) +
-                     " intensity distributions do not fit the device's image size (" + std::to_string(max_width) +
-                     " x " + std::to_string(max_height) + ")");
+    throw AtlasTooLarge("the scene's " + std::to_string(distributions.size()) +
+                        " intensity distributions do not fit the atlas size (" + std::to_string(max_width) + " x " +
+                        std::to_string(max_height) + ")");
   }
   atlas.width = width;
   atlas.height = height;

@@ -3,6 +3,7 @@
 // block of one float image (the LID atlas), with its exact angles and per-axis lookup tables
 // in two small buffers. No OpenCL here: the engine uploads these arrays as they are, and the
 // scalar reference reads them with the same arithmetic as the kernel.
+#include <luxgrid/error.hpp>
 #include <luxgrid/photometry.hpp>
 
 #include <vector>
@@ -20,8 +21,16 @@ struct LidAtlas {
   std::vector<lg_lid> lids;   // one per distribution, in input order
 };
 
+/// The distributions do not fit an atlas of the given size: a device limit (RuntimeError,
+/// exit 1), not bad input. The direct engine falls back from the image to the buffer path.
+class AtlasTooLarge : public RuntimeError {
+ public:
+  using RuntimeError::RuntimeError;
+};
+
 /// Packs the distributions into shelves of an atlas no wider than max_width and no taller than
-/// max_height (the device's image2d limits). Throws InputError when they do not fit.
+/// max_height (the device's image2d limits). Throws AtlasTooLarge when they do not fit, and
+/// InputError for a table that is not a complete grid or whose angle steps are too fine.
 LidAtlas build_lid_atlas(const std::vector<const Photometry*>& distributions, int max_width, int max_height);
 
 /// The kernel's lookup (kernels/photometric.h, lg_intensity after the angles) in the same float

@@ -186,7 +186,8 @@ struct Engine::Impl {
       res.sensors.push_back(sr);
     }
     res.solver = sol.report;
-    res.warnings = indirect->setup_warnings();
+    res.warnings = runtime.warnings();
+    res.warnings.insert(res.warnings.end(), indirect->setup_warnings().begin(), indirect->setup_warnings().end());
     res.warnings.insert(res.warnings.end(), sol.warnings.begin(), sol.warnings.end());
 
     res.timing.upload_ms = last_run.upload_ms;

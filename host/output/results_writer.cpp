@@ -242,33 +242,73 @@ class FolderGuard {
   fs::path path_;
 };
 
-/// Moves one file into place, atomically: rename, or across file systems a copy next to the
-/// target renamed over it.
-void move_file(const fs::path& from, const fs::path& to) {
+/// Puts `from` at `to` (which must not exist yet): a rename, or across file systems a copy.
+void stage_file(const fs::path& from, const fs::path& to) {
   std::error_code ec;
   fs::rename(from, to, ec);
   if (!ec) return;
-  if (ec != std::errc::cross_device_link) throw WriteFailure("cannot replace '" + to.string() + "': " + ec.message());
-  const fs::path staged = to.parent_path() / ("." + to.filename().string() + ".luxgrid-tmp");
-  fs::copy_file(from, staged, fs::copy_options::overwrite_existing, ec);
-  if (!ec) fs::rename(staged, to, ec);
+  if (ec != std::errc::cross_device_link) throw WriteFailure("cannot write '" + to.string() + "': " + ec.message());
+  fs::copy_file(from, to, fs::copy_options::none, ec);
   if (ec) {
     std::error_code ignore;
-    fs::remove(staged, ignore);
-    throw WriteFailure("cannot replace '" + to.string() + "': " + ec.message());
+    fs::remove(to, ignore);
+    throw WriteFailure("cannot write '" + to.string() + "': " + ec.message());
   }
 }
 
-/// OUTDIR holds foreign entries, is a link or a mount point: replace our files one by one
-/// (each atomically) and remove stale result files of ours that this set does not have.
+/// OUTDIR holds foreign entries, is a link or a mount point: replace our files one by one and
+/// remove stale result files of ours that this set does not have, as one transaction.
+///  1. Every new file is staged next to its final name, under a hidden temporary name. A
+///     failure here removes the staged files and leaves the old set as it was.
+///  2. Every old result file is renamed aside, then every staged file renamed into place
+///     (renames within one folder). A failure here puts the old files back.
+///  3. The old files are removed.
 void install_file_by_file(const fs::path& tmp, const fs::path& target, const std::vector<std::string>& written) {
-  for (const std::string& name : written) move_file(tmp / name, target / name);
-  const std::set<std::string> now(written.begin(), written.end());
-  for (const std::string& name : result_file_names()) {
-    if (now.count(name)) continue;
-    std::error_code ec;
-    fs::remove(target / name, ec);
-    if (ec) throw WriteFailure("cannot remove the stale '" + (target / name).string() + "': " + ec.message());
+  const std::string suffix = random_suffix();
+  std::vector<std::pair<fs::path, fs::path>> staged;  // (staged, final)
+  const auto remove_staged = [&] {
+    std::error_code ignore;
+    for (const auto& [from, to] : staged) fs::remove(from, ignore);
+  };
+  try {
+    for (const std::string& name : written) {
+      const fs::path at = target / ("." + name + ".luxgrid-new-" + suffix);
+      stage_file(tmp / name, at);
+      staged.emplace_back(at, target / name);
+    }
+  } catch (...) {
+    remove_staged();
+    throw;
+  }
+
+  std::vector<std::pair<fs::path, fs::path>> aside;  // (final, old copy)
+  std::vector<fs::path> installed;
+  try {
+    for (const std::string& name : result_file_names()) {
+      const fs::path old = target / name;
+      std::error_code ec;
+      if (!fs::exists(fs::symlink_status(old, ec))) continue;
+      const fs::path keep = target / ("." + name + ".luxgrid-old-" + suffix);
+      fs::rename(old, keep, ec);
+      if (ec) throw WriteFailure("cannot replace '" + old.string() + "': " + ec.message());
+      aside.emplace_back(old, keep);
+    }
+    for (const auto& [from, to] : staged) {
+      std::error_code ec;
+      fs::rename(from, to, ec);
+      if (ec) throw WriteFailure("cannot replace '" + to.string() + "': " + ec.message());
+      installed.push_back(to);
+    }
+  } catch (...) {
+    std::error_code ignore;
+    for (const fs::path& p : installed) fs::remove(p, ignore);
+    for (const auto& [old, keep] : aside) fs::rename(keep, old, ignore);
+    remove_staged();
+    throw;
+  }
+  for (const auto& [old, keep] : aside) {
+    std::error_code ignore;
+    fs::remove(keep, ignore);  // the new set is in place; a leftover old file is only untidy
   }
 }
 

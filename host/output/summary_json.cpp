@@ -58,6 +58,19 @@ nlohmann::ordered_json summary_object(const Results& r, const ColorScale& scale)
                        {"lux", s.lux()}});
   }
   j["sensors"] = sensors;
+  const SolverReport& sr = r.solver;
+  j["solver"] = {{"method", sr.method},
+                 {"iterations", sr.iterations},
+                 {"relative_residual", sr.relative_residual},
+                 {"tolerance", sr.tolerance},
+                 {"converged", sr.converged}};
+  if (r.indirect_mode == "radiosity") {
+    j["radiosity"] = {{"patches", sr.patches},
+                      {"residual", sr.relative_residual},
+                      {"iterations", sr.iterations},
+                      {"solver_tolerance", sr.tolerance}};
+  }
+  j["warnings"] = r.warnings;
   j["color_scale"] = {{"min_lux", scale.min_lux},
                       {"max_lux", scale.max_lux},
                       {"tick_step_lux", scale.tick_step},

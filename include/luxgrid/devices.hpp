@@ -24,8 +24,10 @@ struct DeviceInfo {
   bool image_support = false;
 };
 
-/// Every device of every platform. An empty list means no platform is installed.
-std::vector<DeviceInfo> list_devices();
+/// Every device of every platform. An empty list means no platform is installed. A platform
+/// or device whose query fails is left out, and when `warnings` is given, one line saying so
+/// is added to it (a platform without devices is not a failure).
+std::vector<DeviceInfo> list_devices(std::vector<std::string>* warnings = nullptr);
 
 /// Applies the contract's rule: `spec` is an index, "cpu", "gpu", or a case-insensitive
 /// substring of the device name; an empty spec takes $LUXGRID_DEVICE, and when that is unset

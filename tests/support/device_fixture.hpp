@@ -11,7 +11,8 @@ namespace luxgrid::test {
 
 class DeviceTest : public ::testing::Test {
  protected:
-  /// The shared runtime; a test is skipped (with the reason) when no device can be opened.
+  /// The shared runtime. A test fails (with the reason) when no device can be opened: the
+  /// suite's platform always has PoCL, so a missing device is a defect, never a skip.
   static detail::ClRuntime& runtime();
   void SetUp() override;
 };
