@@ -46,5 +46,20 @@ for header in "$include"/luxgrid/*.hpp; do
   count=$((count + 1))
 done
 [ "$count" -gt 0 ] || { echo "FAIL: no public header installed under $include/luxgrid"; exit 1; }
+
+# The compute core's installed link interface names only OpenCL and Threads: an embedder who
+# wants numbers needs no image, CLI or GUI library. luxgrid::io alone brings OpenImageIO.
+targets=$(find "$prefix" -name luxgridTargets.cmake | head -n 1)
+core_links=$(awk '/set_target_properties\(luxgrid::luxgrid /{f=1} f&&/INTERFACE_LINK_LIBRARIES/{print; exit}' "$targets")
+[ -n "$core_links" ] || { echo "FAIL: no INTERFACE_LINK_LIBRARIES for luxgrid::luxgrid in $targets"; status=1; }
+if grep -Eiq 'OIIO|OpenImageIO|CLI11|glfw|epoxy|imgui|glm' <<< "$core_links"; then
+  echo "FAIL: luxgrid::luxgrid's link interface names an image, CLI or GUI library: $core_links"
+  status=1
+fi
+pc_core=$(find "$prefix" -name luxgrid.pc | head -n 1)
+if grep -Eiq 'OpenImageIO|OIIO' "$pc_core"; then
+  echo "FAIL: luxgrid.pc names OpenImageIO (it belongs to luxgrid-io.pc)"
+  status=1
+fi
 [ "$status" = 0 ] && echo "public_headers: $count headers ok (${compilers[*]})"
 exit "$status"
