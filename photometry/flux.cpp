@@ -7,6 +7,10 @@
 //   S = cos g0 - cos g1  and  B = (sin g1 - sin g0 - dg cos g1) / dg  (= integral of t sin g),
 // that is dC/2 * (u0 (S - B) + u1 B). A cell that crosses gamma = 90 is split there, so the
 // downward and upward parts are exact as well.
+//
+// Only cells inside the measured gamma range count: the model is 0 outside it (the cell from
+// the last measured row to the row of 0 at 180 is not lit at all, not a ramp), and both ends
+// of that range are grid nodes, so no cell is cut.
 #include <cmath>
 
 #include "luxgrid/photometry.hpp"
@@ -35,6 +39,7 @@ FluxSummary integrate_flux(const Photometry& p) {
   for (std::size_t ic = 0; ic + 1 < nc; ++ic) {
     const double dc = (p.c_deg[ic + 1] - p.c_deg[ic]) * kDegToRad;
     for (std::size_t ig = 0; ig + 1 < ng; ++ig) {
+      if (p.gamma_deg[ig] < p.measured_gamma_deg[0] || p.gamma_deg[ig + 1] > p.measured_gamma_deg[1]) continue;
       const double g0 = p.gamma_deg[ig] * kDegToRad;
       const double g1 = p.gamma_deg[ig + 1] * kDegToRad;
       const double u0 = p.candela[ic * ng + ig] + p.candela[(ic + 1) * ng + ig];

@@ -1,4 +1,4 @@
-// The type-C model: symmetry expansion, the missing hemisphere, bilinear lookup.
+// The type-C model: symmetry expansion, the unmeasured gamma range, bilinear lookup.
 #include <algorithm>
 #include <cmath>
 
@@ -89,20 +89,13 @@ std::vector<PlaneSource> expand_planes(const std::vector<double>& c, Symmetry sy
 std::vector<RowSource> expand_rows(const std::vector<double>& g) {
   std::vector<RowSource> rows;
   const int n = static_cast<int>(g.size());
-  // The missing hemisphere is 0 cd. The last measured value falls linearly to 0 over one more
-  // step of the file's own grid, then stays 0 (docs/photometry.md, "The missing hemisphere").
-  if (g.front() > kAngleTolerance) {
-    const double zero_at = g.front() - (g[1] - g[0]);
-    rows.push_back({0.0, -1});
-    if (zero_at > kAngleTolerance) rows.push_back({zero_at, -1});
-  }
+  // The range the file does not measure is 0 cd. The rows of 0 sit at 0 and 180 only, and the
+  // lookup cuts at the measured ends (measured_gamma_deg), so no light is invented beyond the
+  // last measured angle (docs/photometry.md, "The missing hemisphere").
+  if (g.front() > kAngleTolerance) rows.push_back({0.0, -1});
   for (int i = 0; i < n; ++i) rows.push_back({g[i], i});
   if (near(rows.front().angle, 0.0)) rows.front().angle = 0.0;
-  if (g.back() < 180.0 - kAngleTolerance) {
-    const double zero_at = g.back() + (g[n - 1] - g[n - 2]);
-    if (zero_at < 180.0 - kAngleTolerance) rows.push_back({zero_at, -1});
-    rows.push_back({180.0, -1});
-  }
+  if (g.back() < 180.0 - kAngleTolerance) rows.push_back({180.0, -1});
   rows.back().angle = 180.0;
   return rows;
 }
@@ -158,6 +151,10 @@ void expand_type_c(Photometry& p, const std::vector<double>& c, const std::vecto
   p.gamma_deg.clear();
   for (const auto& plane : planes) p.c_deg.push_back(plane.angle);
   for (const auto& row : rows) p.gamma_deg.push_back(row.angle);
+  // The measured ends after the snapping above, so that both are exact nodes of gamma_deg.
+  const auto first = std::find_if(rows.begin(), rows.end(), [](const RowSource& r) { return r.index >= 0; });
+  const auto last = std::find_if(rows.rbegin(), rows.rend(), [](const RowSource& r) { return r.index >= 0; });
+  p.measured_gamma_deg = {first->angle, last->angle};
   p.candela.assign(planes.size() * rows.size(), 0.0);
   for (std::size_t ic = 0; ic < planes.size(); ++ic) {
     const PlaneSource& plane = planes[ic];
@@ -218,6 +215,8 @@ double Photometry::intensity_cd(double c_value, double gamma_value) const {
   double c = std::isfinite(c_value) ? std::fmod(c_value, 360.0) : 0.0;
   if (c < 0.0) c += 360.0;
   const double g = std::isnan(gamma_value) ? 0.0 : std::clamp(gamma_value, 0.0, 180.0);
+  // No light outside the measured range, and no ramp into it: the file says nothing there.
+  if (g < measured_gamma_deg[0] || g > measured_gamma_deg[1]) return 0.0;
   std::size_t ic = 0;
   std::size_t ig = 0;
   double tc = 0.0;

@@ -91,6 +91,9 @@ Symmetry convert_type_ab(Photometry& p, char type, const std::vector<double>& h,
   const TableAB table(h, v, values);
   p.c_deg = grid(360.0);
   p.gamma_deg = grid(180.0);
+  // The resampled grid covers the whole sphere and holds the table's zeros itself (with the
+  // 0.01 degree cells at the coverage edges), so nothing is cut.
+  p.measured_gamma_deg = {0.0, 180.0};
   const std::size_t ng = p.gamma_deg.size();
   p.candela.assign(p.c_deg.size() * ng, 0.0);
   for (std::size_t ic = 0; ic < p.c_deg.size(); ++ic) {

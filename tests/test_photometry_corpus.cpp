@@ -4,6 +4,7 @@
 // refused with the line where they go wrong.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -393,6 +394,43 @@ TEST_F(Corpus, SpecificFields) {
     const auto j = nlohmann::json::parse(luxgrid::photometry_to_json(p));
     EXPECT_EQ(j.at("format"), "IES LM-63-1995");
   }
+}
+
+// The table of eulumdat-rs__TILT_TEST_SYNTHETIC.ies stops at 90 with 100 cd there. Its lumens are
+// the integral of its own table (multiplier 1, tilt factor 1.00 at 0 degrees, one plane), and
+// nothing above the horizontal: a ramp over one more 22.5 degree step used to add
+// 2 pi * 100 (1 - cos h) / h = 121.8 lm of invented uplight (3348.6 lm, ulor 0.12).
+TEST_F(Corpus, TiltTestLumensAreItsOwnTableOnly) {
+  const auto p = luxgrid::read_photometry_file((kCorpus / "eulumdat-rs__TILT_TEST_SYNTHETIC.ies").string());
+  // The file's vertical angles and candela values, as it lists them.
+  const double g_deg[] = {0.0, 22.5, 45.0, 67.5, 90.0};
+  const double cd[] = {1000.0, 900.0, 700.0, 400.0, 100.0};
+  for (int i = 0; i < 5; ++i) EXPECT_DOUBLE_EQ(p.intensity_cd(0.0, g_deg[i]), cd[i]);
+  // Reference: a 2 million point midpoint rule of 2 pi * integral_0^{pi/2} I(g) sin g dg, with
+  // I the piecewise linear interpolation of those five values written out here (not the
+  // model's lookup). Its error is below 1e-9 relative; the exact bilinear integral must agree.
+  const int n = 2000000;
+  const double h = 0.5 * kPi / n;
+  double sum = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double g = (k + 0.5) * h;
+    const double deg = g * 180.0 / kPi;
+    const int i = std::min(static_cast<int>(deg / 22.5), 3);
+    const double t = (deg - g_deg[i]) / 22.5;
+    sum += (cd[i] + (cd[i + 1] - cd[i]) * t) * std::sin(g);
+  }
+  const double reference = 2.0 * kPi * sum * h;
+  EXPECT_NEAR(reference, 3226.85, 0.01);
+  const auto flux = luxgrid::integrate_flux(p);
+  EXPECT_NEAR(flux.total_lm, reference, 1e-7 * reference);
+  EXPECT_EQ(flux.upward_lm, 0.0);
+  EXPECT_EQ(p.intensity_cd(0.0, 90.5), 0.0);
+  const auto j = nlohmann::json::parse(luxgrid::photometry_to_json(p));
+  EXPECT_NEAR(j.at("luminaire_lumens").get<double>(), reference, 1e-7 * reference);
+  EXPECT_EQ(j.at("ulor").get<double>(), 0.0);
+  // Rated 1000 lm: dlor = lor = lumens / 1000.
+  EXPECT_NEAR(j.at("dlor").get<double>(), reference / 1000.0, 1e-7 * reference / 1000.0);
+  EXPECT_NEAR(j.at("lor").get<double>(), reference / 1000.0, 1e-7 * reference / 1000.0);
 }
 
 }  // namespace

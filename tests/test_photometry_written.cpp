@@ -176,29 +176,74 @@ TEST(WrittenIes, FactorsMultiply) {
   EXPECT_NEAR(ies(spec).max_cd(), 100.0 * 2.5 * 0.9, 1e-9);
 }
 
-// ---- The missing hemisphere: 0 cd, reached linearly over one step of the file's grid ----
+// ---- Outside the measured gamma range: 0 cd, with no ramp ----
 
-TEST(WrittenIes, MissingHemisphereFallsToZeroOverOneStep) {
-  const double step = 5.0;
+TEST(WrittenIes, UnmeasuredGammaRangeIsDark) {
+  // 100 cd from 0 to 90 on a 5 degree grid, nothing measured above. By hand:
+  // 2 pi * 100 * integral_0^{pi/2} sin g dg = 2 pi * 100 * (cos 0 - cos 90) = 200 pi
+  // = 628.3185307 lm, all of it below the horizontal.
   Ies spec;
-  spec.v = range(0, 90, step);
+  spec.v = range(0, 90, 5);
   const auto p = ies(spec);
-  // Lower hemisphere 2 pi I, plus the falloff 2 pi I * integral_0^h (1 - s/h) cos s ds
-  // = 2 pi I (1 - cos h) / h above the horizon.
-  const double h = step * kDeg;
-  const double expected = 2.0 * kPi * 100.0 * (1.0 + (1.0 - std::cos(h)) / h);
-  EXPECT_NEAR(flux(p), expected, 1e-9 * expected);
-  EXPECT_DOUBLE_EQ(p.intensity_cd(0, 90), 100.0);
-  EXPECT_DOUBLE_EQ(p.intensity_cd(0, 92.5), 50.0);
-  EXPECT_DOUBLE_EQ(p.intensity_cd(0, 95), 0.0);
-  EXPECT_DOUBLE_EQ(p.intensity_cd(0, 150), 0.0);
+  const double expected = 628.3185307179587;
+  EXPECT_NEAR(flux(p), expected, 1e-12 * expected);
   const auto split = luxgrid::integrate_flux(p);
-  EXPECT_NEAR(split.downward_lm, 2.0 * kPi * 100.0, 1e-9 * 600);
-  // Upward only (90..180).
-  spec.v = range(90, 180, step);
+  EXPECT_NEAR(split.downward_lm, expected, 1e-12 * expected);
+  EXPECT_EQ(split.upward_lm, 0.0);
+  EXPECT_EQ(p.measured_gamma_deg[0], 0.0);
+  EXPECT_EQ(p.measured_gamma_deg[1], 90.0);
+  // The last measured angle is lit; right after it, and one old "ramp step" on, nothing.
+  EXPECT_DOUBLE_EQ(p.intensity_cd(0, 90), 100.0);
+  EXPECT_EQ(p.intensity_cd(0, 90.0 + 1e-9), 0.0);
+  EXPECT_EQ(p.intensity_cd(0, 92.5), 0.0);
+  EXPECT_EQ(p.intensity_cd(200, 150), 0.0);
+  // Rated 2000 lm: dlor = 628.3185 / 2000 = 0.3141593 (= pi / 10), ulor 0, lor = dlor.
+  const auto j = nlohmann::json::parse(luxgrid::photometry_to_json(p));
+  EXPECT_NEAR(j.at("dlor").get<double>(), kPi / 10.0, 1e-12);
+  EXPECT_EQ(j.at("ulor").get<double>(), 0.0);
+  EXPECT_NEAR(j.at("lor").get<double>(), kPi / 10.0, 1e-12);
+  EXPECT_NEAR(j.at("luminaire_lumens").get<double>(), expected, 1e-9);
+
+  // Upward only (90..180): the mirror case, 200 pi lm above the horizontal, none below.
+  spec.v = range(90, 180, 5);
   const auto up = ies(spec);
-  EXPECT_NEAR(flux(up), expected, 1e-9 * expected);
-  EXPECT_DOUBLE_EQ(up.intensity_cd(0, 87.5), 50.0);
+  EXPECT_NEAR(flux(up), expected, 1e-12 * expected);
+  EXPECT_EQ(luxgrid::integrate_flux(up).downward_lm, 0.0);
+  EXPECT_DOUBLE_EQ(up.intensity_cd(0, 90), 100.0);
+  EXPECT_EQ(up.intensity_cd(0, 90.0 - 1e-9), 0.0);
+  EXPECT_EQ(up.intensity_cd(0, 87.5), 0.0);
+  const auto ju = nlohmann::json::parse(luxgrid::photometry_to_json(up));
+  EXPECT_EQ(ju.at("dlor").get<double>(), 0.0);
+  EXPECT_NEAR(ju.at("ulor").get<double>(), kPi / 10.0, 1e-12);
+}
+
+TEST(WrittenIes, TableInsideTheSphereIntegratesOverItsOwnRangeOnly) {
+  // 100 cd from 30 to 120 (both ends inside the sphere): 2 pi * 100 * (cos 30 - cos 120)
+  // = 200 pi (0.8660254 + 0.5) = 858.2991 lm; below the horizontal 200 pi cos 30 = 544.1398 lm,
+  // above 200 pi * 0.5 = 314.1593 lm.
+  Ies spec;
+  spec.v = range(30, 120, 7.5);
+  const auto p = ies(spec);
+  const auto split = luxgrid::integrate_flux(p);
+  EXPECT_NEAR(split.total_lm, 200.0 * kPi * (std::sqrt(3.0) / 2.0 + 0.5), 1e-9);
+  EXPECT_NEAR(split.downward_lm, 200.0 * kPi * std::sqrt(3.0) / 2.0, 1e-9);
+  EXPECT_NEAR(split.upward_lm, 100.0 * kPi, 1e-9);
+  EXPECT_EQ(p.intensity_cd(10, 29.99), 0.0);
+  EXPECT_DOUBLE_EQ(p.intensity_cd(10, 30), 100.0);
+  EXPECT_DOUBLE_EQ(p.intensity_cd(10, 120), 100.0);
+  EXPECT_EQ(p.intensity_cd(10, 120.01), 0.0);
+
+  // A slope that the old ramp would have carried on: I = 100 + g (g in degrees) from 0 to 90,
+  // exact under linear interpolation. By hand, with g in radians and 180/pi per radian:
+  // 2 pi [100 * integral_0^{pi/2} sin g dg + (180/pi) integral_0^{pi/2} g sin g dg]
+  // = 2 pi [100 + (180/pi) * (sin g - g cos g)|_0^{pi/2}] = 2 pi (100 + 180/pi) = 200 pi + 360
+  // = 988.3185 lm.
+  spec.v = range(0, 90, 15);
+  spec.cd = [](double, double g) { return 100.0 + g; };
+  const auto slope = ies(spec);
+  EXPECT_NEAR(flux(slope), 200.0 * kPi + 360.0, 1e-9);
+  EXPECT_DOUBLE_EQ(slope.intensity_cd(45, 90), 190.0);
+  EXPECT_EQ(slope.intensity_cd(45, 90.001), 0.0);
 }
 
 TEST(WrittenIes, CosineLobeGivesPiI0) {
@@ -463,14 +508,13 @@ TEST(WrittenLdt, AbsoluteNonEquidistantPartialGammaAndLampSets) {
   EXPECT_EQ(p.lamps, 1);
   ASSERT_EQ(p.warnings.size(), 1u);
   EXPECT_EQ(p.warnings[0], "file has 2 lamp sets; using set 1");
-  // 200 cd over gamma 0..140, falling linearly to 0 at 160 (one 20-deg step), 0 beyond:
-  // 2 pi I [(1 - cos 140) + integral_140^160 (1 - t) sin g dg].
-  const double g0 = 140 * kDeg;
-  const double g1 = 160 * kDeg;
-  const double hstep = g1 - g0;
-  const double falloff = (std::cos(g0) - std::cos(g1)) - (std::sin(g1) - std::sin(g0) - hstep * std::cos(g1)) / hstep;
-  const double expected = 2.0 * kPi * 200.0 * ((1.0 - std::cos(g0)) + falloff);
+  // 200 cd over gamma 0..140 and nothing measured beyond: 2 pi I (1 - cos 140)
+  // = 400 pi * 1.7660444 = 2219.2769 lm.
+  const double expected = 2.0 * kPi * 200.0 * (1.0 - std::cos(140 * kDeg));
   EXPECT_NEAR(flux(p), expected, 1e-9 * expected);
+  EXPECT_NEAR(expected, 2219.2769, 1e-4);
+  EXPECT_DOUBLE_EQ(p.intensity_cd(0, 140), 200.0);
+  EXPECT_EQ(p.intensity_cd(0, 141), 0.0);
 }
 
 // ---- photometry_from_table and the interpolation ----

@@ -53,13 +53,18 @@ struct Photometry {
   /// Strictly ascending, c_deg.front() == 0 and c_deg.back() == 360 (a copy of C = 0), so
   /// interpolation never needs to wrap. A rotationally symmetric LID has c_deg = {0, 360}.
   std::vector<double> c_deg;
-  /// Strictly ascending, gamma_deg.front() == 0 and gamma_deg.back() == 180. A hemisphere the
-  /// file does not cover is present as rows of 0 cd.
+  /// Strictly ascending, gamma_deg.front() == 0 and gamma_deg.back() == 180. A range the file
+  /// does not cover is present as a row of 0 cd at 0 or 180 (see measured_gamma_deg).
   std::vector<double> gamma_deg;
   /// Absolute candela, candela[ic * gamma_deg.size() + ig].
   std::vector<double> candela;
+  /// The gamma range the file measures, as two nodes of gamma_deg. Outside it the intensity is
+  /// 0 with no ramp: a table that stops at 90 has no light above 90. [0, 180] for a table that
+  /// covers the sphere, and for types A and B, whose resampled grid holds its own zeros.
+  std::array<double, 2> measured_gamma_deg{0.0, 180.0};
 
-  /// Bilinear I(C, gamma) on the (possibly irregular) grid, exact at the grid nodes.
+  /// Bilinear I(C, gamma) on the (possibly irregular) grid, exact at the grid nodes, and 0 for
+  /// gamma outside measured_gamma_deg (the ends themselves are measured).
   /// C is taken modulo 360; gamma is clamped to [0, 180].
   double intensity_cd(double c_deg_value, double gamma_deg_value) const;
   /// Largest candela value of the table.
@@ -84,7 +89,8 @@ Photometry parse_ldt(std::string_view bytes, const std::string& file_name);
 Photometry photometry_from_table(std::vector<double> c_deg, std::vector<double> gamma_deg,
                                  std::vector<double> candela, std::string name = "table");
 
-/// Exact integral of the bilinear interpolation, with the sin(gamma) weight.
+/// Exact integral of the bilinear interpolation, with the sin(gamma) weight, over
+/// measured_gamma_deg only (the model is 0 outside it).
 FluxSummary integrate_flux(const Photometry& p);
 
 /// Multiplies every candela value by `factor` (> 0).
