@@ -100,8 +100,10 @@ typedef struct {
    * axis is irregular. */
   lg_float c_inv_step;
   lg_float g_inv_step;
-  lg_int pad0;
-  lg_int pad1;
+  /* The measured gamma range (two nodes of the gamma axis): the intensity is 0 outside it,
+   * with no ramp, as in the host model's measured_gamma_deg. */
+  lg_float g_lit_lo;
+  lg_float g_lit_hi;
 } lg_lid;
 
 /* One sensor: a point with its own normal. */

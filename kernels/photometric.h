@@ -60,7 +60,11 @@ LG_INLINE float lg_intensity(lg_lid L, LG_LID_TABLE_PARAM, __global const float*
   const float i11 = LG_LID_FETCH(x + 1, y + 1);
   const float low = i00 + (i10 - i00) * tc;  /* gamma = ga[ig] */
   const float high = i01 + (i11 - i01) * tc; /* gamma = ga[ig + 1] */
-  return low + (high - low) * tg;
+  /* Outside the measured gamma range there is no light, with no ramp (the cell beyond the last
+   * measured row would otherwise blend towards the row of 0 at 180). A select, not an early
+   * return, so the lookup stays branch-free across work items. */
+  const float value = low + (high - low) * tg;
+  return (gamma < L.g_lit_lo || gamma > L.g_lit_hi) ? 0.0f : value;
 }
 
 /* float8 version of lg_locate and lg_intensity for lg_direct_far8: the same operations, with
@@ -111,7 +115,8 @@ LG_INLINE float8 lg_intensity8(lg_lid L, LG_LID_TABLE_PARAM, __global const floa
   const float8 i00 = vload8(0, v00), i10 = vload8(0, v10), i01 = vload8(0, v01), i11 = vload8(0, v11);
   const float8 low = i00 + (i10 - i00) * tc;
   const float8 high = i01 + (i11 - i01) * tc;
-  return low + (high - low) * tg;
+  const float8 value = low + (high - low) * tg;
+  return select(value, (float8)(0.0f), (gamma < L.g_lit_lo) | (gamma > L.g_lit_hi));
 }
 
 /* Direction from the luminaire to point p, in the luminaire's photometric frame. */

@@ -60,6 +60,49 @@ TEST(LidAtlas, UniformAndIrregularGridsReproduceTheModel) {
   expect_lookup_matches_model(irregular, atlas, 1);
 }
 
+TEST(LidAtlas, MeasuredGammaRangeCutsLikeTheModel) {
+  // Tables that stop at 90, start at 90, or lie inside the sphere: the device is dark outside
+  // the measured range exactly where the model is, with no ramp towards the row of 0.
+  std::vector<double> c;
+  for (int i = 0; i <= 24; ++i) c.push_back(15.0 * i);
+  const Photometry down = smooth_table(c, {0, 5, 10, 20, 30, 45, 60, 75, 85, 90});
+  const Photometry up = smooth_table(c, {90, 100, 120, 150, 180});
+  const Photometry band = smooth_table({0}, {30, 40, 60, 90, 100, 120});
+  const Photometry coarse = smooth_table({0}, {0, 90});  // rows 0, 90, 180: a uniform axis
+  const detail::LidAtlas atlas = detail::build_lid_atlas({&down, &up, &band, &coarse}, 4096, 4096);
+  EXPECT_EQ(atlas.lids[0].g_inv_step, 0.0f);
+  EXPECT_GT(atlas.lids[3].g_inv_step, 0.0f);
+  const Photometry* tables[] = {&down, &up, &band, &coarse};
+  for (int k = 0; k < 4; ++k) {
+    SCOPED_TRACE(k);
+    const Photometry& p = *tables[k];
+    expect_lookup_matches_model(p, atlas, k);
+    for (double c_probe : {0.0, 37.0, 200.0}) {
+      for (double edge : p.measured_gamma_deg) {
+        if (edge == 0.0 || edge == 180.0) continue;
+        const auto f = [&](double g) { return detail::atlas_intensity(atlas, k, static_cast<float>(c_probe), static_cast<float>(g)); };
+        // At the measured end the value is the end row's, a hair outside it is 0 on both.
+        EXPECT_GT(p.intensity_cd(c_probe, edge), 100.0);
+        EXPECT_NEAR(f(edge), p.intensity_cd(c_probe, edge), 2e-6 * p.max_cd());
+        const double outside = edge == p.measured_gamma_deg[1] ? edge + 1e-4 : edge - 1e-4;
+        EXPECT_EQ(p.intensity_cd(c_probe, outside), 0.0);
+        EXPECT_EQ(f(outside), 0.0f);
+        const double further = edge == p.measured_gamma_deg[1] ? std::min(edge + 5.0, 180.0) : std::max(edge - 5.0, 0.0);
+        EXPECT_EQ(p.intensity_cd(c_probe, further), 0.0);
+        EXPECT_EQ(f(further), 0.0f);
+      }
+    }
+  }
+  // A table that covers the sphere is never cut, not even where float gamma rounds past 180.
+  std::vector<double> g_full;
+  for (int i = 0; i <= 36; ++i) g_full.push_back(5.0 * i);
+  const Photometry full = smooth_table(c, g_full);
+  const detail::LidAtlas full_atlas = detail::build_lid_atlas({&full}, 4096, 4096);
+  EXPECT_NEAR(detail::atlas_intensity(full_atlas, 0, 10.0f, std::nextafter(180.0f, 200.0f)), full.intensity_cd(10, 180),
+              2e-6 * full.max_cd());
+  EXPECT_NEAR(detail::atlas_intensity(full_atlas, 0, 10.0f, -1e-6f), full.intensity_cd(10, 0), 2e-6 * full.max_cd());
+}
+
 TEST(LidAtlas, ShelvesPackWithinTheImageLimits) {
   std::vector<double> c, g;
   for (int i = 0; i <= 360; ++i) c.push_back(i);

@@ -78,6 +78,11 @@ LidAtlas build_lid_atlas(const std::vector<const Photometry*>& distributions, in
     L.n_gamma = ng;
     add_axis(p->c_deg, 360.0, atlas, L.c_angles, L.c_lut, L.c_lut_size, L.c_lut_scale, L.c_inv_step);
     add_axis(p->gamma_deg, 180.0, atlas, L.g_angles, L.g_lut, L.g_lut_size, L.g_lut_scale, L.g_inv_step);
+    // Both ends are nodes of gamma_deg, so their floats equal the float grid angles exactly. An
+    // end at 0 or 180 cuts nothing (the model clamps gamma there), and it is moved out of reach
+    // so that the kernel's float gamma, which can round a hair past 180, is never cut.
+    L.g_lit_lo = p->measured_gamma_deg[0] > 0.0 ? static_cast<float>(p->measured_gamma_deg[0]) : -1.0f;
+    L.g_lit_hi = p->measured_gamma_deg[1] < 180.0 ? static_cast<float>(p->measured_gamma_deg[1]) : 181.0f;
     atlas.lids.push_back(L);
     shelf_x += nc;
     shelf_h = std::max(shelf_h, ng);
@@ -138,7 +143,8 @@ float atlas_intensity(const LidAtlas& atlas, int lid, float c, float gamma) {
   const float i00 = at(ic, ig), i10 = at(ic + 1, ig), i01 = at(ic, ig + 1), i11 = at(ic + 1, ig + 1);
   const float low = i00 + (i10 - i00) * tc;
   const float high = i01 + (i11 - i01) * tc;
-  return low + (high - low) * tg;
+  const float value = low + (high - low) * tg;
+  return (gamma < L.g_lit_lo || gamma > L.g_lit_hi) ? 0.0f : value;
 }
 
 }  // namespace luxgrid::detail
