@@ -117,7 +117,9 @@ Photometry parse_ldt(std::string_view bytes, const std::string& file_name) {
     case 3:
       if (mc % 2 != 0) L.fail(4, "Isym " + std::to_string(isym) + " needs an even Mc, found " + std::to_string(mc));
       stored = mc / 2 + 1;
-      first_plane = isym == 3 ? mc / 4 : 0;
+      // Isym 3 stores Mc1 = 3 Mc/4 + 1 to Mc2 = Mc1 + Mc/2 (1-based, modulo Mc): the planes from
+      // C270 through C0 to C90, i.e. the C0 side of the luminaire, not C90..C270.
+      first_plane = isym == 3 ? 3 * mc / 4 : 0;
       if (isym == 3 && mc % 4 != 0) L.fail(4, "Isym 3 needs Mc divisible by 4, found " + std::to_string(mc));
       symmetry = isym == 2 ? detail::Symmetry::c0_c180 : detail::Symmetry::c90_c270;
       break;
@@ -129,7 +131,7 @@ Photometry parse_ldt(std::string_view bytes, const std::string& file_name) {
     default:
       break;
   }
-  if (first_plane + stored > mc) {
+  if (stored > mc || (isym != 3 && first_plane + stored > mc)) {
     L.fail(4, "Mc " + std::to_string(mc) + " is too small for Isym " + std::to_string(isym));
   }
   if (stored * ng > detail::kMaxTableValues) {
@@ -171,9 +173,24 @@ Photometry parse_ldt(std::string_view bytes, const std::string& file_name) {
     g_lines.push_back(rd.line());
     g.push_back(rd.number("a gamma angle"));
   }
-  std::vector<double> c(c_all.begin() + first_plane, c_all.begin() + first_plane + stored);
-  const auto c_line = [&](std::size_t i) { return c_lines[static_cast<std::size_t>(first_plane) + i]; };
-  detail::require_ascending(c, "C angles", file_name, c_line);
+  // The stored planes in file order, modulo Mc (only Isym 3 wraps past the end of the list).
+  const auto plane_index = [&](std::size_t i) {
+    return (static_cast<std::size_t>(first_plane) + i) % static_cast<std::size_t>(mc);
+  };
+  std::vector<double> c;
+  for (long long i = 0; i < stored; ++i) c.push_back(c_all[plane_index(static_cast<std::size_t>(i))]);
+  const auto c_line = [&](std::size_t i) { return c_lines[plane_index(i)]; };
+  // Isym 3 runs 270 .. 345, 0 .. 90: ascending once the planes before the wrap count from -360.
+  std::vector<double> c_unwrapped = c;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    if (plane_index(i) >= static_cast<std::size_t>(first_plane) && isym == 3) c_unwrapped[i] -= 360.0;
+  }
+  for (std::size_t i = 1; i < c.size(); ++i) {
+    if (!(c_unwrapped[i] > c_unwrapped[i - 1])) {
+      rd.fail(c_line(i), "C angles are not strictly ascending (" + detail::format_number(c[i - 1]) +
+                             " is followed by " + detail::format_number(c[i]) + ")");
+    }
+  }
   detail::require_ascending(g, "gamma angles", file_name, [&](std::size_t i) { return g_lines[i]; });
   const double tol = 1e-6;
   if (g.front() < -tol || g.back() > 180.0 + tol) {
@@ -190,7 +207,7 @@ Photometry parse_ldt(std::string_view bytes, const std::string& file_name) {
     }
   };
   if (symmetry == detail::Symmetry::c0_c180) expect_range(0.0, 180.0);
-  if (symmetry == detail::Symmetry::c90_c270) expect_range(90.0, 270.0);
+  if (symmetry == detail::Symmetry::c90_c270) expect_range(270.0, 90.0);
   if (symmetry == detail::Symmetry::quadrant) expect_range(0.0, 90.0);
   if (symmetry == detail::Symmetry::none) {
     if (c.front() < -tol || c.back() > 360.0 + tol || c.back() - c.front() > 360.0 + tol) {
@@ -228,7 +245,24 @@ Photometry parse_ldt(std::string_view bytes, const std::string& file_name) {
     p.lumens_per_lamp = set1_lamps > 0 ? set1_flux / static_cast<double>(set1_lamps) : set1_flux;
   }
   p.luminous_opening_m = {luminous_width_mm / 1000.0, luminous_length_mm / 1000.0, luminous_height_mm / 1000.0};
-  detail::expand_type_c(p, c, g, values, symmetry);
+  if (symmetry == detail::Symmetry::c90_c270) {
+    // The expansion takes a c90-c270 table as IES lists it, C90 .. C270. By the symmetry
+    // I(180 - C) = I(C), the stored plane C (-90 .. 90) is also the plane 180 - C, so the
+    // stored planes in reverse order, placed at 180 - C, are exactly that table (C90 stays at
+    // 90, C0 goes to 180, C270 = -90 to 270). The expansion then mirrors them back onto the C0
+    // side, where the file measured them.
+    std::vector<double> mirrored_c;
+    std::vector<double> mirrored_values;
+    const std::size_t n_g = g.size();
+    for (std::size_t i = c.size(); i-- > 0;) {
+      mirrored_c.push_back(180.0 - c_unwrapped[i]);
+      mirrored_values.insert(mirrored_values.end(), values.begin() + static_cast<std::ptrdiff_t>(i * n_g),
+                             values.begin() + static_cast<std::ptrdiff_t>((i + 1) * n_g));
+    }
+    detail::expand_type_c(p, mirrored_c, g, mirrored_values, symmetry);
+  } else {
+    detail::expand_type_c(p, c, g, values, symmetry);
+  }
 
   const double integrated = integrate_flux(p).total_lm;
   detail::check_declared_flux(p, integrated);

@@ -43,6 +43,62 @@ Scene cie_cube(double rho) {
 
 class EnginePath : public test::DeviceTest {};
 
+// An EULUMDAT file with Isym 3 (symmetric to the C90-C270 plane), Mc = 24, gamma 0 and 180, one
+// 1000 lm lamp set: the stored planes C270, C285 .. C345, C0 are dark, and C15 .. C90 carry
+// 100 cd/klm, i.e. 100 cd. All its light goes to the +y side of the luminaire.
+std::string isym3_plus_y_ldt() {
+  std::string s = "luxgrid test\n1\n3\n24\n15\n2\n0\nreport\nluminaire\nnumber\nfile.ldt\ndate\n";
+  s += "600\n300\n50\n0\n0\n0\n0\n0\n0\n100\n57.6\n1\n0\n1\n";  // lines 13 .. 26
+  s += "1\nLED\n1000\n3000\n1B\n20\n";  // lamp set 1
+  for (int i = 0; i < 10; ++i) s += "0.5\n";   // direct ratios
+  for (int i = 0; i < 24; ++i) s += std::to_string(15 * i) + "\n";
+  s += "0\n180\n";
+  for (int k = 18; k <= 30; ++k) {  // stored planes 3 Mc/4 .. 3 Mc/4 + Mc/2, modulo Mc
+    const int c = (15 * k) % 360;
+    const char* cd = c > 0 && c <= 90 ? "100\n" : "0\n";
+    s += std::string(cd) + cd;
+  }
+  return s;
+}
+
+TEST_F(EnginePath, Isym3LightLandsOnTheSideTheFileMeasured) {
+  // A black 4 x 4 x 3 m room, the luminaire at (2, 1, 1.5), unrotated (luminaire frame = room
+  // frame, C90 along +y). Every direction towards wall_y1 (y = 4) has C between
+  // atan2(3, 2) = 56.3 and 123.7 degrees, inside the 100 cd plateau C15 .. C165, so that wall
+  // receives 100 cd times its solid angle. Seen from a point at distance d = 3 in front of its
+  // centre, a 2a x 2b rectangle (a = 2, b = 1.5) subtends
+  //   4 asin(a b / sqrt((a^2 + d^2)(b^2 + d^2))) = 4 asin(3 / sqrt(13 * 11.25)) = 1.0027477 sr,
+  // so wall_y1 gets 100.27477 lm. Wall_y0 (y = 0) lies wholly on the dark -y side: 0 lm. The
+  // walls x0 and x1 are mirror images about x = 2 (I(C) = I(180 - C)). All 575.9587 lm
+  // (100 cd * 165 deg * 2, see test_photometry_written) land on the six faces.
+  auto lid = std::make_shared<const Photometry>(parse_ldt(isym3_plus_y_ldt(), "isym3.ldt"));
+  ASSERT_DOUBLE_EQ(lid->intensity_cd(90, 60), 100.0);
+  ASSERT_EQ(lid->intensity_cd(270, 60), 0.0);
+  Scene s = cie_cube(0.0);
+  s.room = {4.0, 4.0, 3.0};
+  s.luminaire_plane_height = 1.5;
+  s.luminaires[0].photometry_path = "isym3.ldt";
+  s.luminaires[0].photometry = lid;
+  s.luminaires[0].position = {2.0, 1.0, 1.5};
+  // The bilinear wedge C0 .. C15 puts kinks across the floor, ceiling and x walls; at 0.1 m
+  // texels their midpoint sums overshoot by 0.18 %, at 0.05 m by 0.006 % (converging as h^2).
+  s.texel_size = 0.05;
+  Engine engine(s);
+  const Results r = engine.compute();
+  const double wall_y1 = 400.0 * std::asin(3.0 / std::sqrt(13.0 * 11.25));
+  EXPECT_NEAR(wall_y1, 100.27477, 1e-5);
+  EXPECT_NEAR(r.face(Face::wall_y1).direct_flux_lm, wall_y1, 1e-4 * wall_y1);
+  EXPECT_EQ(r.face(Face::wall_y0).direct_flux_lm, 0.0);
+  EXPECT_NEAR(r.face(Face::wall_x0).direct_flux_lm, r.face(Face::wall_x1).direct_flux_lm,
+              1e-3 * r.face(Face::wall_x1).direct_flux_lm);
+  EXPECT_GT(r.face(Face::wall_x1).direct_flux_lm, 10.0);
+  double faces = 0;
+  for (std::size_t f = 0; f < 6; ++f) faces += r.faces[f].direct_flux_lm;
+  const double total = 100.0 * 165.0 * k_pi / 90.0;
+  EXPECT_NEAR(faces, total, 1e-3 * total);
+  EXPECT_NEAR(r.luminaire_lumens, total, 1e-9 * total);
+}
+
 TEST_F(EnginePath, Cie171Case5_8TableValues) {
   // CIE 171 Table 20, as printed: rho = 0.05 -> 5.48 lx, rho = 0.95 -> 1979 lx.
   struct Row {

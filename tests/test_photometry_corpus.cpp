@@ -379,6 +379,28 @@ TEST_F(Corpus, SpecificFields) {
     }
   }
   {
+    // EULUMDAT Isym 3: the stored planes are C270 .. C0 .. C90 of its C0 .. C345 list.
+    const auto p = read("rtpal__LINETIK-S_42184482.LDT");
+    EXPECT_EQ(p.c_range_deg[0], 270.0);
+    EXPECT_EQ(p.c_range_deg[1], 90.0);
+    for (double g : {10.0, 45.0, 135.0}) {
+      EXPECT_DOUBLE_EQ(p.intensity_cd(30.0, g), p.intensity_cd(150.0, g));
+      EXPECT_DOUBLE_EQ(p.intensity_cd(300.0, g), p.intensity_cd(240.0, g));
+    }
+    // The raw blocks: after 42 header lines, 24 C angles and 37 gamma angles, block k (37 values
+    // in cd/klm, times 7650 lm / 1000) is the plane C = 270 + 15 k (mod 360).
+    const auto lines = file_lines(slurp(kCorpus / "rtpal__LINETIK-S_42184482.LDT"));
+    const std::size_t data = 42 + 24 + 37;
+    for (int k : {0, 3, 6, 9, 12}) {
+      const double c = std::fmod(270.0 + 15.0 * k, 360.0);
+      SCOPED_TRACE(c);
+      for (int ig : {0, 10, 18, 30}) {
+        const double raw = std::stod(lines.at(data + static_cast<std::size_t>(37 * k + ig)));
+        EXPECT_NEAR(p.intensity_cd(c, 5.0 * ig), raw * 7.65, 1e-9 * (1.0 + raw));
+      }
+    }
+  }
+  {
     // EULUMDAT absolute photometry (lamp count -1), Ityp 1 / Isym 1.
     const auto p = read("eulumdat-analysis__sample_17.ldt");
     EXPECT_FALSE(p.rated_lumens);

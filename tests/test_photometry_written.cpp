@@ -100,13 +100,16 @@ struct Ldt {
     for (int i = 0; i < mc; ++i) c.push_back(i * 360.0 / mc);
     for (double x : c) s << num(x) << "\n";
     for (double x : g) s << num(x) << "\n";
+    // Isym 3 stores the planes Mc1 = 3 Mc/4 + 1 .. Mc1 + Mc/2 (1-based, modulo Mc): C270
+    // through C0 to C90.
     std::size_t first = 0;
     std::size_t count = c.size();
     if (isym == 1) count = 1;
     if (isym == 2) count = mc / 2 + 1;
-    if (isym == 3) first = mc / 4, count = mc / 2 + 1;
+    if (isym == 3) first = 3 * mc / 4, count = mc / 2 + 1;
     if (isym == 4) count = mc / 4 + 1;
-    for (std::size_t i = first; i < first + count; ++i) {
+    for (std::size_t k = first; k < first + count; ++k) {
+      const std::size_t i = k % c.size();
       for (double gg : g) s << num(cd_per_klm(c[i], gg)) << "\n";
     }
     return s.str();
@@ -484,16 +487,82 @@ TEST(WrittenLdt, AsymmetricPlanesExpandCorrectly) {
   auto p = luxgrid::parse_ldt(spec.text(), "t.ldt");
   EXPECT_DOUBLE_EQ(p.intensity_cd(300, 40), p.intensity_cd(60, 40));
   EXPECT_DOUBLE_EQ(p.intensity_cd(60, 40), 106.0);
+  // Isym 3 stores C270 .. C345, C0 .. C90 (the C0 side): C150 shows the stored C30, 103 cd, and
+  // C210 the stored C330, 133 cd.
   spec.isym = 3;
   p = luxgrid::parse_ldt(spec.text(), "t.ldt");
   EXPECT_DOUBLE_EQ(p.intensity_cd(30, 40), p.intensity_cd(150, 40));
   EXPECT_DOUBLE_EQ(p.intensity_cd(330, 40), p.intensity_cd(210, 40));
-  EXPECT_DOUBLE_EQ(p.intensity_cd(150, 40), 115.0);
+  EXPECT_DOUBLE_EQ(p.intensity_cd(150, 40), 103.0);
+  EXPECT_DOUBLE_EQ(p.intensity_cd(210, 40), 133.0);
+  EXPECT_DOUBLE_EQ(p.intensity_cd(270, 40), 127.0);
+  EXPECT_DOUBLE_EQ(p.intensity_cd(90, 40), 109.0);
+  EXPECT_EQ(p.c_range_deg[0], 270.0);
+  EXPECT_EQ(p.c_range_deg[1], 90.0);
   spec.isym = 4;
   p = luxgrid::parse_ldt(spec.text(), "t.ldt");
   EXPECT_DOUBLE_EQ(p.intensity_cd(120, 40), p.intensity_cd(60, 40));
   EXPECT_DOUBLE_EQ(p.intensity_cd(240, 40), p.intensity_cd(60, 40));
   EXPECT_DOUBLE_EQ(p.intensity_cd(300, 40), p.intensity_cd(60, 40));
+}
+
+TEST(WrittenLdt, Isym3KeepsTheSidesOfAnAsymmetricLuminaire) {
+  // Isym 3 is symmetric to the C90-C270 plane, I(C) = I(180 - C), so C0 and C180 always carry
+  // the same light; what an Isym 3 file can make asymmetric is +y (C90) against -y (C270).
+  // Here the stored planes C270 .. C0 are dark and C15 .. C90 carry 100 cd/klm (x 1000 lm /
+  // 1000 = 100 cd): all light goes to C in (0, 180), the +y side of the luminaire.
+  Ldt spec;
+  spec.isym = 3;
+  spec.mc = 24;
+  spec.flux = 1000.0;
+  spec.g = {0, 180};
+  spec.lorl = 57.6;  // 576 lm / 1000 lm, see the flux below
+  spec.cd_per_klm = [](double c, double) { return c > 0.0 && c <= 90.0 ? 100.0 : 0.0; };
+  const auto p = luxgrid::parse_ldt(spec.text(), "t.ldt");
+  EXPECT_EQ(p.symmetry, "c90-c270");
+  EXPECT_EQ(p.n_c, 13);
+  EXPECT_EQ(p.c_range_deg[0], 270.0);
+  EXPECT_EQ(p.c_range_deg[1], 90.0);
+  for (double g : {0.0, 40.0, 90.0, 150.0}) {
+    SCOPED_TRACE(g);
+    EXPECT_DOUBLE_EQ(p.intensity_cd(90, g), 100.0);  // +y lit
+    EXPECT_EQ(p.intensity_cd(270, g), 0.0);          // -y dark
+    EXPECT_DOUBLE_EQ(p.intensity_cd(45, g), 100.0);
+    EXPECT_DOUBLE_EQ(p.intensity_cd(135, g), 100.0);  // mirror of C45
+    EXPECT_EQ(p.intensity_cd(0, g), 0.0);
+    EXPECT_EQ(p.intensity_cd(180, g), 0.0);
+    EXPECT_EQ(p.intensity_cd(225, g), 0.0);
+    EXPECT_EQ(p.intensity_cd(315, g), 0.0);
+    EXPECT_DOUBLE_EQ(p.intensity_cd(7.5, g), 50.0);  // half way up the C0 -> C15 edge
+  }
+  // By hand: integral of I over C is 100 cd * (150 deg of plateau C15..C165 + 2 ramps of 15 deg
+  // at half height) = 100 * 165 deg = 100 * 2.8797933 rad; times integral_0^pi sin g dg = 2:
+  // 100 * 165 * pi / 90 = 575.9587 lm.
+  EXPECT_NEAR(flux(p), 100.0 * 165.0 * kPi / 90.0, 1e-9);
+  EXPECT_TRUE(p.warnings.empty());
+  const auto j = nlohmann::json::parse(luxgrid::photometry_to_json(p));
+  EXPECT_EQ(j.at("c_range_deg"), nlohmann::json::array({270.0, 90.0}));
+}
+
+TEST(WrittenLdt, Isym3StoredAnglesMustRunFrom270To90) {
+  // The C list of a file is C0 .. C345 as usual; the stored planes are read from index 3 Mc/4.
+  // A file whose list does not reach 270 there is refused on the line of that angle.
+  Ldt spec;
+  spec.isym = 3;
+  spec.mc = 24;
+  std::string text = spec.text();
+  // Lines 27 + 6 + 10 = 43 onwards hold the C angles (C0 on line 43): C270 is line 43 + 18.
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  ASSERT_EQ(lines.at(42), "0");
+  ASSERT_EQ(lines.at(60), "270");
+  lines.at(60) = "260";
+  std::string bad;
+  for (const auto& l : lines) bad += l + "\n";
+  const std::string e = error_of([&] { luxgrid::parse_ldt(bad, "t.ldt"); });
+  EXPECT_EQ(e.rfind("t.ldt:61: ", 0), 0u) << e;
+  EXPECT_NE(e.find("270..90"), std::string::npos) << e;
 }
 
 TEST(WrittenLdt, AbsoluteNonEquidistantPartialGammaAndLampSets) {
