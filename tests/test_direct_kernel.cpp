@@ -303,6 +303,49 @@ TEST_F(DirectKernel, EveryKernelPathMatchesDoublePrecisionHost) {
   }
 }
 
+// Tables that do not cover the sphere: every kernel path must be dark outside the measured gamma
+// range exactly where the model is (no ramp past the last measured angle).
+TEST_F(DirectKernel, MeasuredGammaRangeIsDarkOutsideOnEveryPath) {
+  // Down only, bright at 90 (500 - 3 g cd, so 230 cd at the horizon), and up only from 90.
+  const Photometry down = table(range(0, 360, 15), range(0, 90, 7.5),
+                                [](double c, double g) { return 500.0 - 3.0 * g + 40.0 * std::cos(c * k_pi / 180); });
+  const Photometry up = table({0.0}, {90, 100, 120, 150, 180}, [](double, double g) { return 100.0 + g; });
+  RoomSetup s;
+  s.room = {5.0, 3.5, 2.8};
+  s.texel = 0.07;
+  s.lids = {&down, &up};
+  // Unrotated at 1.9 m, so every ceiling direction has gamma > 90, plus one tilted copy whose
+  // edge crosses the walls obliquely, and an uplight.
+  s.luminaires = {{{1.2, 1.1, 1.9}, {0, 0, 0}, 1.0, 0}, {{3.9, 2.3, 1.6}, {0, 25, 10}, 1.0, 0},
+                  {{2.5, 1.7, 1.2}, {0, 0, 0}, 1.0, 1}};
+  grids_ = make_face_grids(s.room, s.workplane, s.texel);
+  const auto ref = detail::reference_direct_lux(grids_, reference_of(s));
+  for (bool image : {false, true}) {
+    for (bool vector : {false, true}) {
+      if (image && !runtime().info().image_support) continue;
+      detail::DirectEngine engine(runtime(), grids_, s.workplane, s.luminaire_plane, s.lids, s.luminaires.size(),
+                                  {image, vector});
+      engine.set_luminaires(s.luminaires);
+      detail::DirectRun out;
+      engine.run(out);
+      SCOPED_TRACE(std::string(image ? "image" : "buffer") + (vector ? " float8" : " scalar"));
+      expect_matches_reference(out, ref, 1e-4);
+    }
+  }
+  // The downlight alone, unrotated: nothing reaches the ceiling, and the six faces receive the
+  // table's own flux (integrated over 0..90 only).
+  s.luminaires = {{{1.2, 1.1, 1.9}, {0, 0, 0}, 1.0, 0}};
+  s.texel = 0.05;
+  const auto out = run(s);
+  EXPECT_EQ(out.channel_flux_lm[static_cast<std::size_t>(Face::ceiling)], 0.0);
+  // By hand: the cos C term sums to 0 over the planes, and 2 pi integral_0^{pi/2}
+  // (500 - 3 (180/pi) g) sin g dg = 2 pi (500 - 540/pi) = 1000 pi - 1080 = 2061.5927 lm.
+  const double lumens = integrate_flux(down).total_lm;
+  EXPECT_NEAR(lumens, 1000.0 * k_pi - 1080.0, 1e-9);
+  EXPECT_EQ(integrate_flux(down).upward_lm, 0.0);
+  EXPECT_NEAR(face_flux_sum(out), lumens, 1e-3 * lumens);
+}
+
 TEST_F(DirectKernel, BitIdenticalRunToRun) {
   const Photometry irr = irregular();
   RoomSetup s;
