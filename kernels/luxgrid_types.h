@@ -101,7 +101,8 @@ typedef struct {
   lg_float c_inv_step;
   lg_float g_inv_step;
   /* The measured gamma range (two nodes of the gamma axis): the intensity is 0 outside it,
-   * with no ramp, as in the host model's measured_gamma_deg. */
+   * with no ramp, as in the host model's measured_gamma_deg. -1 and 181 when the range reaches
+   * 0 and 180, so that float rounding past the poles never cuts. */
   lg_float g_lit_lo;
   lg_float g_lit_hi;
 } lg_lid;
