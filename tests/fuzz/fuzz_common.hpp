@@ -22,6 +22,18 @@ inline void check_model(const Photometry& p) {
   for (double v : p.candela) {
     if (!(v >= 0.0)) std::abort();
   }
+  // The measured gamma range is two nodes of the grid, in order, so the flux and the device
+  // cut never split a cell.
+  const auto is_node = [&p](double g) {
+    for (double n : p.gamma_deg) {
+      if (n == g) return true;
+    }
+    return false;
+  };
+  if (!(p.measured_gamma_deg[0] < p.measured_gamma_deg[1]) || !is_node(p.measured_gamma_deg[0]) ||
+      !is_node(p.measured_gamma_deg[1])) {
+    std::abort();
+  }
   const FluxSummary flux = integrate_flux(p);
   if (std::isnan(flux.total_lm) || flux.total_lm < 0.0) std::abort();
   (void)p.intensity_cd(123.0, 45.0);
