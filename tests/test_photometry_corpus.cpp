@@ -4,6 +4,7 @@
 // refused with the line where they go wrong.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -378,6 +379,28 @@ TEST_F(Corpus, SpecificFields) {
     }
   }
   {
+    // EULUMDAT Isym 3: the stored planes are C270 .. C0 .. C90 of its C0 .. C345 list.
+    const auto p = read("rtpal__LINETIK-S_42184482.LDT");
+    EXPECT_EQ(p.c_range_deg[0], 270.0);
+    EXPECT_EQ(p.c_range_deg[1], 90.0);
+    for (double g : {10.0, 45.0, 135.0}) {
+      EXPECT_DOUBLE_EQ(p.intensity_cd(30.0, g), p.intensity_cd(150.0, g));
+      EXPECT_DOUBLE_EQ(p.intensity_cd(300.0, g), p.intensity_cd(240.0, g));
+    }
+    // The raw blocks: after 42 header lines, 24 C angles and 37 gamma angles, block k (37 values
+    // in cd/klm, times 7650 lm / 1000) is the plane C = 270 + 15 k (mod 360).
+    const auto lines = file_lines(slurp(kCorpus / "rtpal__LINETIK-S_42184482.LDT"));
+    const std::size_t data = 42 + 24 + 37;
+    for (int k : {0, 3, 6, 9, 12}) {
+      const double c = std::fmod(270.0 + 15.0 * k, 360.0);
+      SCOPED_TRACE(c);
+      for (int ig : {0, 10, 18, 30}) {
+        const double raw = std::stod(lines.at(data + static_cast<std::size_t>(37 * k + ig)));
+        EXPECT_NEAR(p.intensity_cd(c, 5.0 * ig), raw * 7.65, 1e-9 * (1.0 + raw));
+      }
+    }
+  }
+  {
     // EULUMDAT absolute photometry (lamp count -1), Ityp 1 / Isym 1.
     const auto p = read("eulumdat-analysis__sample_17.ldt");
     EXPECT_FALSE(p.rated_lumens);
@@ -393,6 +416,43 @@ TEST_F(Corpus, SpecificFields) {
     const auto j = nlohmann::json::parse(luxgrid::photometry_to_json(p));
     EXPECT_EQ(j.at("format"), "IES LM-63-1995");
   }
+}
+
+// The table of eulumdat-rs__TILT_TEST_SYNTHETIC.ies stops at 90 with 100 cd there. Its lumens are
+// the integral of its own table (multiplier 1, tilt factor 1.00 at 0 degrees, one plane), and
+// nothing above the horizontal: a ramp over one more 22.5 degree step used to add
+// 2 pi * 100 (1 - cos h) / h = 121.8 lm of invented uplight (3348.6 lm, ulor 0.12).
+TEST_F(Corpus, TiltTestLumensAreItsOwnTableOnly) {
+  const auto p = luxgrid::read_photometry_file((kCorpus / "eulumdat-rs__TILT_TEST_SYNTHETIC.ies").string());
+  // The file's vertical angles and candela values, as it lists them.
+  const double g_deg[] = {0.0, 22.5, 45.0, 67.5, 90.0};
+  const double cd[] = {1000.0, 900.0, 700.0, 400.0, 100.0};
+  for (int i = 0; i < 5; ++i) EXPECT_DOUBLE_EQ(p.intensity_cd(0.0, g_deg[i]), cd[i]);
+  // Reference: a 2 million point midpoint rule of 2 pi * integral_0^{pi/2} I(g) sin g dg, with
+  // I the piecewise linear interpolation of those five values written out here (not the
+  // model's lookup). Its error is below 1e-9 relative; the exact bilinear integral must agree.
+  const int n = 2000000;
+  const double h = 0.5 * kPi / n;
+  double sum = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double g = (k + 0.5) * h;
+    const double deg = g * 180.0 / kPi;
+    const int i = std::min(static_cast<int>(deg / 22.5), 3);
+    const double t = (deg - g_deg[i]) / 22.5;
+    sum += (cd[i] + (cd[i + 1] - cd[i]) * t) * std::sin(g);
+  }
+  const double reference = 2.0 * kPi * sum * h;
+  EXPECT_NEAR(reference, 3226.85, 0.01);
+  const auto flux = luxgrid::integrate_flux(p);
+  EXPECT_NEAR(flux.total_lm, reference, 1e-7 * reference);
+  EXPECT_EQ(flux.upward_lm, 0.0);
+  EXPECT_EQ(p.intensity_cd(0.0, 90.5), 0.0);
+  const auto j = nlohmann::json::parse(luxgrid::photometry_to_json(p));
+  EXPECT_NEAR(j.at("luminaire_lumens").get<double>(), reference, 1e-7 * reference);
+  EXPECT_EQ(j.at("ulor").get<double>(), 0.0);
+  // Rated 1000 lm: dlor = lor = lumens / 1000.
+  EXPECT_NEAR(j.at("dlor").get<double>(), reference / 1000.0, 1e-7 * reference / 1000.0);
+  EXPECT_NEAR(j.at("lor").get<double>(), reference / 1000.0, 1e-7 * reference / 1000.0);
 }
 
 }  // namespace
