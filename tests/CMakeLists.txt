@@ -29,6 +29,8 @@ file(GLOB LUXGRID_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.
 foreach(_sh IN LISTS LUXGRID_CLI_TESTS)
   get_filename_component(_name ${_sh} NAME_WE)
   add_test(NAME cli_${_name} COMMAND bash ${_sh} $<TARGET_FILE:luxgrid_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${_name})
-  set_tests_properties(cli_${_name} PROPERTIES
+  # A script that cannot run its check (no viewer built, no xvfb-run) exits 77: ctest then
+  # reports it as skipped, never as passed.
+  set_tests_properties(cli_${_name} PROPERTIES SKIP_RETURN_CODE 77
     ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;LUXGRID_CACHE_DIR=${CMAKE_BINARY_DIR}/luxgrid-cache;LUXGRID_REAL_PHOTOMETRY_DIR=${LUXGRID_REAL_PHOTOMETRY_DIR}")
 endforeach()

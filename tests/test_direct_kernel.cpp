@@ -5,6 +5,7 @@
 #include <luxgrid/results.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <random>
 
@@ -95,7 +96,7 @@ double face_flux_sum(const detail::DirectRun& r) {
 
 // CIE 171:2006 test case 5.2: I = 1000 cos(gamma) cd, 3 m above a plane. With theta = gamma,
 // E = I(gamma) cos(gamma) / r^2 = 1000 cos^4(gamma) / 9. Solving the table values for the
-// horizontal offset d (tan gamma = d / 3) gives the points of a 0.5 m grid: A (0,0), B (0.5,0),
+// horizontal offset d (tan gamma = d / 3) gives, to within millimetres, the points of a 0.5 m grid: A (0,0), B (0.5,0),
 // C (1,0), D (1.5,0), E (0.5,0.5), F (1,0.5), G (1.5,0.5), H (1,1), I (1.5,1), J (1.5,1.5).
 struct CiePoint {
   const char* name;
@@ -120,14 +121,39 @@ TEST_F(DirectKernel, Cie171Case5_2AtSensorsAndTexelCentres) {
   for (const auto& p : k_cie_5_2) sensors.push_back({p.name, {source[0] + p.dx, source[1] + p.dy, 0.0}, {0, 0, 1}});
   const auto out = run(s, sensors);
   const FaceGrid& floor = grids_[0];
+  // The closed form E(d) = 1000 cos^4(gamma) / 9 at horizontal offset (x, y) from the foot point.
+  const auto closed_form = [](double x, double y) {
+    const double c2 = 9.0 / (9.0 + x * x + y * y);  // cos^2 gamma
+    return 1000.0 * c2 * c2 / 9.0;
+  };
+  double worst_sensor = 0, worst_texel = 0;
   for (std::size_t i = 0; i < sensors.size(); ++i) {
     const auto& p = k_cie_5_2[i];
-    EXPECT_NEAR(out.sensor_lux[i], p.lux, 0.005 * p.lux) << "sensor " << p.name;
+    // Point values against the closed form: float and the bilinear lookup of the tabulated
+    // cosine lobe reach 1e-5 (measured worst 9.9e-6).
+    EXPECT_NEAR(out.sensor_lux[i], closed_form(p.dx, p.dy), 2e-5 * p.lux) << "sensor " << p.name;
+    // Against CIE 171's printed table: it is printed to 0.01 lx, and its points lie within
+    // millimetres of the 0.5 m grid (B and C differ from the closed form at 0.5 m and 1 m by
+    // 2.3e-4), so 3e-4.
+    EXPECT_NEAR(out.sensor_lux[i], p.lux, 3e-4 * p.lux) << "sensor " << p.name;
+    worst_sensor = std::max(worst_sensor, std::fabs(out.sensor_lux[i] - closed_form(p.dx, p.dy)) / p.lux);
+    // A texel is its cell mean: the 0.1 m cell centred on the point, integrated by a converged
+    // 64 x 64 midpoint rule of the closed form (error ~1e-9 relative).
     const int iu = static_cast<int>(std::lround((source[0] + p.dx - 0.05) / 0.1));
     const int iv = static_cast<int>(std::lround((source[1] + p.dy - 0.05) / 0.1));
     const float texel = out.direct_lux[static_cast<std::size_t>(iv * floor.nu + iu)];
-    EXPECT_NEAR(texel, p.lux, 0.005 * p.lux) << "texel at point " << p.name;
+    double mean = 0;
+    const int n = 64;
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) mean += closed_form(p.dx - 0.05 + (k + 0.5) * 0.1 / n, p.dy - 0.05 + (j + 0.5) * 0.1 / n);
+    mean /= n * n;
+    // The far-field rule corrects the geometric term to second order, not the intensity's own
+    // curvature: measured worst 9.3e-5 here, so 2e-4.
+    EXPECT_NEAR(texel, mean, 2e-4 * mean) << "texel at point " << p.name;
+    worst_texel = std::max(worst_texel, std::fabs(texel - mean) / mean);
   }
+  std::printf("CIE 171 5.2: worst relative error %.2e at sensors, %.2e of texels against their cell mean\n", worst_sensor,
+              worst_texel);
 }
 
 // CIE 171 test case 5.4-style conservation: all flux lands on the six faces of a closed room.

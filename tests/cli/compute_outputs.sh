@@ -36,7 +36,12 @@ assert abs(surf["walls"]["area_m2"] - 20 * 1.75) < 1e-9 and abs(surf["workplane"
 F = sum(surf[n]["direct_flux_lm"] for n in surf)
 lm = s["luminaires"]["luminaire_lumens"]
 assert abs(F - mf * lm) < 2e-3 * lm, (F, lm)
-faces = sum(s["faces"][f]["mean_lux"] * 0 + 0 for f in s["faces"])  # keys present
+# Contract identity: the direct flux over the six room faces (not the working plane, which is a
+# measuring plane inside the room) = luminaire lumens (maintained), to the grid accuracy.
+room_faces = ("floor", "ceiling", "wall_x0", "wall_x1", "wall_y0", "wall_y1")
+assert set(room_faces) | {"workplane"} == set(s["faces"]), sorted(s["faces"])
+six = sum(s["faces"][f]["direct_flux_lm"] for f in room_faces)
+assert abs(six - mf * lm) < 2e-3 * lm, (six, mf * lm)
 wp = s["workplane"]
 assert wp["nu"] == 120 and wp["nv"] == 80
 assert abs(wp["uniformity_u0"] - wp["min_lux"] / wp["mean_lux"]) < 1e-9
@@ -54,6 +59,9 @@ for face, (nu, nv) in shape.items():
         assert abs(r2[0] - r1[0] - 0.05) < 1e-6  # u along +x first
     else:
         assert abs(r2[1] - r1[1] - 0.05) < 1e-6  # u along +y first
+    # The face's direct flux is its direct texel sum times the cell area (0.05 m texels here).
+    direct_sum = sum(float(r[3]) for r in rows[1:])
+    assert abs(direct_sum * 0.05 * 0.05 - s["faces"][face]["direct_flux_lm"]) <= 1e-5 * max(1.0, direct_sum * 0.0025), face
     for r in rows[1:50]:
         d, i, t = float(r[3]), float(r[4]), float(r[5])
         assert abs(d + i - t) <= 1e-4 * max(1.0, t)

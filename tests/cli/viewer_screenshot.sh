@@ -21,8 +21,8 @@ rc=$?
 set -e
 [ "$rc" -eq 1 ] || fail "no DISPLAY: exit $rc, expected 1 ($(cat err.txt))"
 if grep -q "luxgrid: error: this build has no viewer (configure with -DLUXGRID_BUILD_VIEWER=ON)" err.txt; then
-  echo "this build has no viewer (LUXGRID_BUILD_VIEWER=OFF): its error message is right; nothing else to check"
-  exit 0
+  echo "SKIPPED: this build has no viewer (LUXGRID_BUILD_VIEWER=OFF); its error message is right, the screenshot was not checked"
+  exit 77  # ctest SKIP_RETURN_CODE
 fi
 grep -q "luxgrid: error: cannot open a window (no DISPLAY?)" err.txt || fail "no DISPLAY: message was: $(cat err.txt)"
 
@@ -35,7 +35,7 @@ grep -q "luxgrid: error: --size" err.txt || fail "--size 640by480: message was: 
 
 if ! command -v xvfb-run >/dev/null 2>&1; then
   echo "SKIPPED: xvfb-run is not installed (scripts/setup installs xvfb); the screenshot was not checked"
-  exit 0
+  exit 77  # ctest SKIP_RETURN_CODE
 fi
 
 # xvfb-run's default screen is 640x480 at depth 8, too shallow for an RGB OpenGL visual.
