@@ -6,6 +6,7 @@
 #include <luxgrid/io.hpp>
 #include <luxgrid/luxgrid.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -83,6 +84,13 @@ void print_table(const Results& r, const std::string& outdir, const KernelBuildI
               w.mean_lux, w.min_lux, w.max_lux, w.uniformity_u0, w.diversity_ud, w.nu, w.nv);
   std::printf("  luminaires: %d, %.1f lm; utilance %.3f; maintenance factor %.2f\n", r.luminaire_count, r.luminaire_lumens,
               r.utilance, r.maintenance_factor);
+  // What the readers found odd in the photometric files, once per file.
+  std::vector<std::string> reported;
+  for (const LuminaireItem& l : r.luminaire_items) {
+    if (l.warnings.empty() || std::find(reported.begin(), reported.end(), l.photometry) != reported.end()) continue;
+    reported.push_back(l.photometry);
+    for (const std::string& w : l.warnings) std::printf("  photometry warning: %s: %s\n", l.photometry.c_str(), w.c_str());
+  }
   const SolverReport& sr = r.solver;
   if (sr.method == "radiosity-pcg") {
     std::printf("  solver: %s, %zu patches, %d iterations, relative residual %.2g%s\n", sr.method.c_str(), sr.patches,

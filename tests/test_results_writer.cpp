@@ -261,6 +261,7 @@ TEST(ResultsWriter, SummaryJsonHasEveryContractKey) {
   }
   EXPECT_EQ(j.at("luminaires").at("count").get<int>(), 3);
   EXPECT_EQ(j.at("luminaires").at("luminaire_lumens").get<double>(), 4321.123456789);
+  EXPECT_EQ(j.at("luminaires").at("items"), json::array()) << "a hand-made result set has no items";
   EXPECT_EQ(j.at("utilance").get<double>(), 0.612345678901);
 
   const json& t = j.at("timing_ms");

@@ -165,6 +165,10 @@ struct Engine::Impl {
     res.luminaire_count = static_cast<int>(scene.luminaires.size());
     res.reflectance_used = reflectance_used;
     for (double lm : luminaire_lumens) res.luminaire_lumens += lm;
+    for (std::size_t i = 0; i < scene.luminaires.size(); ++i) {
+      const LuminaireSpec& l = scene.luminaires[i];
+      res.luminaire_items.push_back({l.photometry_path, luminaire_lumens[i], true, l.photometry->warnings});
+    }
 
     direct->run(last_run, true);
     indirect->solve(last_run, last_solution);

@@ -45,7 +45,14 @@ nlohmann::ordered_json summary_object(const Results& r, const ColorScale& scale)
                                         {"direct_flux_lm", x.direct_flux_lm}};
   }
   j["faces"] = faces;
-  j["luminaires"] = {{"count", r.luminaire_count}, {"luminaire_lumens", r.luminaire_lumens}};
+  json items = json::array();
+  for (const LuminaireItem& l : r.luminaire_items) {
+    items.push_back({{"photometry", l.photometry},
+                     {"point_source", l.point_source},
+                     {"luminaire_lumens", l.luminaire_lumens},
+                     {"warnings", l.warnings}});
+  }
+  j["luminaires"] = {{"count", r.luminaire_count}, {"luminaire_lumens", r.luminaire_lumens}, {"items", items}};
   j["utilance"] = r.utilance;
 
   json sensors = json::array();

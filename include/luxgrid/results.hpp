@@ -87,6 +87,14 @@ struct StageTimings {
   double total_ms = 0.0;
 };
 
+/// One luminaire of the scene as computed (summary.json "luminaires.items").
+struct LuminaireItem {
+  std::string photometry;              ///< the scene's path of its photometric file
+  double luminaire_lumens = 0.0;       ///< integrated from its candela table after scaling (initial)
+  bool point_source = true;            ///< computed as a point (luminous openings are not modelled yet)
+  std::vector<std::string> warnings;   ///< what the reader found odd in the file, one sentence each
+};
+
 /// How the indirect stage solved its system (summary.json "solver").
 struct SolverReport {
   std::string method = "none";     ///< "none", "basic-lu" (the 4 x 4 LU solve) or "radiosity-pcg"
@@ -110,6 +118,7 @@ struct Results {
   std::vector<SensorResult> sensors;
   int luminaire_count = 0;
   double luminaire_lumens = 0.0;     ///< integrated from the candela tables after scaling (initial)
+  std::vector<LuminaireItem> luminaire_items;  ///< one per luminaire, in scene order
   double utilance = 0.0;             ///< workplane total flux / luminaire lumens (initial fluxes)
   std::map<std::string, double> reflectance_used;  ///< e.g. {"ceiling":0.7, ..., "workplane":0.2}
   SolverReport solver;
