@@ -9,8 +9,8 @@
  * Nearer, the cell is cut into n x n sub-cells and E = sum I(sub-cell centre) * Omega(sub-cell)
  * / cell area, where Omega is the exact solid angle of the sub-cell (two triangles, Van
  * Oosterom and Strackee 1983); for an isotropic source that sum is exact for any n. The near
- * pass adds (near - far) to the far value, and float cancellation limits its accuracy within
- * a few millimetres of a face (docs/direct.md).
+ * pass recomputes the listed texels with the full rule and overwrites them (no subtraction,
+ * so no float cancellation), down to the scene's minimum distance of a luminaire from a face.
  *
  * Two kernels share that rule: lg_direct_far evaluates every texel with the centre formula in
  * a branch-free loop (so CPU devices can vectorise across work items), then lg_direct_near
@@ -163,9 +163,12 @@ __kernel void lg_direct_far8(__constant const lg_face* faces, LG_LUM_SPACE const
   vstore8(select((float8)(0.0f), e, valid), 0, direct_lux + slot0);
 }
 
-/* Adds the near-field correction to the listed texels: for every luminaire whose near field
- * holds the cell, (sub-cell integral - far value). Each texel is handled by one work item, in
- * luminaire order, so the result does not depend on the list order. */
+/* Recomputes the listed texels with the full rule: for every luminaire, the sub-cell integral
+ * when its near field holds the cell, else the far value, and overwrites the far pass's
+ * value. Nothing is subtracted: close to a face the far formula's mean factor is far below
+ * zero (-624 at 1 mm for a 5 cm cell), and (near - far) would lose the near value to float
+ * cancellation. Each texel is handled by one work item, in luminaire order, so the result does
+ * not depend on the list order. */
 __kernel void lg_direct_near(__constant const lg_face* faces, LG_LUM_SPACE const lg_luminaire* lums,
                              const int luminaire_count, __constant const lg_lid* lids, LG_LID_TABLE_PARAM,
                              __global const float* angles, __global const int* luts,
@@ -178,17 +181,17 @@ __kernel void lg_direct_near(__constant const lg_face* faces, LG_LUM_SPACE const
   const float3 corner = lg_cell_corner(F, t);
   const float3 centre = corner + (0.5f * F.du) * u + (0.5f * F.dv) * v;
   const float s = fmax(F.du, F.dv);
-  float correction = 0.0f;
+  float e = 0.0f;
   for (int k = 0; k < luminaire_count; ++k) {
     const float3 d = centre - lums[k].position.xyz;
     const float r2 = dot(d, d);
-    if (!lg_is_near(s, r2)) continue;
     const lg_lid L = lids[lums[k].lid];
-    const float near = lg_near_illuminance(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, corner, u, v, n, F.du, F.dv, r2);
-    const float far = lg_far_illuminance(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, centre, u, v, n, F.du, F.dv);
-    correction += lums[k].position.w * (near - far);
+    const float value = lg_is_near(s, r2)
+                            ? lg_near_illuminance(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, corner, u, v, n, F.du, F.dv, r2)
+                            : lg_far_illuminance(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, centre, u, v, n, F.du, F.dv);
+    e += lums[k].position.w * value;
   }
-  direct_lux[t] += correction;
+  direct_lux[t] = e;
 }
 
 /* Work-group partial fluxes of the 9 channels (7 faces, then the frieze and walls bands; a

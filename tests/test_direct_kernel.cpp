@@ -200,6 +200,46 @@ TEST_F(DirectKernel, FaceFluxesSumToTheLuminaireFlux) {
   }
 }
 
+// A source millimetres from a face (the scene's minimum is 0.5 mm). For an isotropic source a
+// cell's mean is I times the cell's solid angle over its area, and a rectangle's solid angle
+// from a point at height h has the closed form sum over corners of atan(xy / (h r)). Each of
+// the 5 x 5 ceiling texels around the foot point must match it, and all faces together must
+// receive the lumens.
+TEST_F(DirectKernel, NearFieldHoldsAtMillimetres) {
+  const double cd = 1000.0 / (4 * k_pi);
+  const Photometry iso = isotropic(cd);
+  const auto solid_angle = [](double x0, double x1, double y0, double y1, double h) {
+    const auto corner = [h](double x, double y) { return std::atan(x * y / (h * std::sqrt(x * x + y * y + h * h))); };
+    return corner(x1, y1) - corner(x0, y1) - corner(x1, y0) + corner(x0, y0);
+  };
+  double worst = 0;
+  for (double d_mm : {1.0, 2.0, 5.0}) {
+    const double d = d_mm * 1e-3;
+    RoomSetup s;
+    s.room = {5.0, 3.0, 3.0};
+    s.texel = 0.05;
+    s.lids.push_back(&iso);  // (a braced list here trips GCC 12's false -Wnonnull)
+    const Vec3 p{1.225, 0.925, 3.0 - d};  // under the centre of ceiling texel (24, 18)
+    s.luminaire_plane = p[2];
+    s.luminaires = {{p, {0, 0, 0}, 1.0, 0}};
+    const auto out = run(s);
+    EXPECT_NEAR(face_flux_sum(out), 1000.0, 1.0) << d_mm << " mm";
+    const FaceGrid& ceiling = grids_[LG_FACE_CEILING];
+    std::size_t first = 0;
+    for (int f = 0; f < LG_FACE_CEILING; ++f) first += grids_[static_cast<std::size_t>(f)].texel_count();
+    for (int iv = 16; iv <= 20; ++iv) {
+      for (int iu = 22; iu <= 26; ++iu) {
+        const double x0 = iu * 0.05 - p[0], y0 = iv * 0.05 - p[1];
+        const double mean = cd * solid_angle(x0, x0 + 0.05, y0, y0 + 0.05, d) / (0.05 * 0.05);
+        const float texel = out.direct_lux[first + static_cast<std::size_t>(iv * ceiling.nu + iu)];
+        EXPECT_NEAR(texel, mean, 1e-3 * mean) << d_mm << " mm, texel " << iu << "," << iv;
+        worst = std::max(worst, std::fabs(texel - mean) / mean);
+      }
+    }
+  }
+  std::printf("near field at 1-5 mm: worst relative error of the 25 texels %.2e\n", worst);
+}
+
 // For an isotropic source the flux on a face is I times its solid angle, which has a closed
 // form (sum over corners of atan(xy / (h r))). Check the ceiling of a room exactly.
 TEST_F(DirectKernel, CeilingFluxMatchesTheClosedFormSolidAngle) {

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -231,6 +232,22 @@ void check_rules(const Scene& s, const std::string& where, bool photometry_loade
     if (l.photometry_path.empty()) fail(where, p + "/photometry", "must not be empty");
     check_vec3_finite(where, p + "/position", l.position);
     check_in_room(where, p + "/position", l.position, room, /*strict=*/true);
+    {
+      // The near-field integral is accurate down to this distance (docs/direct.md); nearer,
+      // a texel's cell mean would rest on float sub-cell solid angles of a few micrometres.
+      const double distance[6] = {l.position[2], room.height - l.position[2], l.position[0],
+                                  room.length - l.position[0], l.position[1], room.width - l.position[1]};
+      static constexpr const char* face[6] = {"floor", "ceiling", "wall_x0", "wall_x1", "wall_y0", "wall_y1"};
+      for (int f = 0; f < 6; ++f) {
+        if (distance[f] < k_min_luminaire_face_distance_m) {
+          char mm[32];
+          std::snprintf(mm, sizeof mm, "%.3g", distance[f] * 1000.0);
+          fail(where, p + "/position",
+               std::string(mm) + " mm from the " + face[f] + "; a luminaire's photometric centre must be at least " +
+                   number(k_min_luminaire_face_distance_m * 1000.0) + " mm from every face");
+        }
+      }
+    }
     if (l.position[2] <= wp)
       fail(where, p + "/position",
            "not above the working plane (z = " + number(l.position[2]) + " <= workplane_height " + number(wp) + ")");

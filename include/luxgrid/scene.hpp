@@ -40,6 +40,11 @@ inline Mat3 luminaire_rotation_matrix(const Vec3& rotation_deg) {
   return mul(rz, mul(ry, rx));
 }
 
+/// The smallest distance (m) of a luminaire's photometric centre from any room face: nearer is
+/// refused as bad input. The direct stage integrates the cell mean exactly down to it
+/// (docs/direct.md: tested at 1, 2 and 5 mm).
+inline constexpr double k_min_luminaire_face_distance_m = 0.0005;
+
 /// How interreflections are computed: the CIE 171 Basic Method (one indirect offset per
 /// surface) or patch-to-patch radiosity (an indirect value per texel).
 enum class IndirectMode { basic, radiosity };

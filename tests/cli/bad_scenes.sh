@@ -128,6 +128,11 @@ expect_refused missing_reflectance "missing_reflectance.json: /reflectance: "
 reset; LUM1='{"photometry": "lum/iso.ies", "position": [4.5, 3.0, 3.4]}'; scene luminaire_above_ceiling.json
 expect_refused luminaire_above_ceiling "luminaire_above_ceiling.json: /luminaires/1/position: " "z = 3.4 > height 3.0"
 
+# Nearer than the documented minimum (0.5 mm) to a face: 0.3 mm below the ceiling, 0.4 mm from wall_x0.
+reset; LUM1='{"photometry": "lum/iso.ies", "position": [4.5, 3.0, 2.9997]}'; scene luminaire_too_close_to_ceiling.json
+expect_refused luminaire_too_close_to_ceiling "luminaire_too_close_to_ceiling.json: /luminaires/1/position: " "0.3 mm from the ceiling; a luminaire's photometric centre must be at least 0.5 mm from every face"
+reset; LUM0='{"photometry": "lum/iso.ies", "position": [0.0004, 1.0, 2.6]},'; scene luminaire_too_close_to_wall.json
+expect_refused luminaire_too_close_to_wall "luminaire_too_close_to_wall.json: /luminaires/0/position: " "0.4 mm from the wall_x0"
 reset; LUM0='{"photometry": "lum/iso.ies", "position": [6.5, 1.0, 2.6]},'; scene luminaire_outside_x.json
 expect_refused luminaire_outside_x "luminaire_outside_x.json: /luminaires/0/position: " "x = 6.5"
 
