@@ -286,6 +286,9 @@ TEST_F(DirectKernel, RotationAboutZPutsC0OnPlusY) {
   EXPECT_NEAR(out.sensor_lux[3], e_c90, 1e-4 * e_c90);
 }
 
+// Port checks: host/direct/direct_reference.cpp is the kernel's own rule in double, so these
+// prove that the float device code matches its algorithm, not that the algorithm is right.
+// The independent reference is tests/test_cell_mean_reference.cpp.
 void expect_matches_reference(const detail::DirectRun& out, const std::vector<double>& ref, double tolerance) {
   ASSERT_EQ(out.direct_lux.size(), ref.size());
   double max = 0;
@@ -303,7 +306,7 @@ void expect_matches_reference(const detail::DirectRun& out, const std::vector<do
   EXPECT_LT(worst, tolerance) << "texel " << worst_i << ": device " << out.direct_lux[worst_i] << " reference " << ref[worst_i];
 }
 
-TEST_F(DirectKernel, GeneralRotationMatchesDoublePrecisionHost) {
+TEST_F(DirectKernel, GeneralRotationPortCheckVsDoubleHost) {
   const Photometry asym = asymmetric();
   RoomSetup s;
   s.room = {6.0, 4.0, 3.0};
@@ -314,7 +317,7 @@ TEST_F(DirectKernel, GeneralRotationMatchesDoublePrecisionHost) {
   expect_matches_reference(out, detail::reference_direct_lux(grids_, reference_of(s)), 1e-4);
 }
 
-TEST_F(DirectKernel, RandomScenesMatchDoublePrecisionHost) {
+TEST_F(DirectKernel, RandomScenesPortCheckVsDoubleHost) {
   const Photometry asym = asymmetric();
   const Photometry irr = irregular();
   const Photometry lobe = cosine_lobe(800);
@@ -342,7 +345,7 @@ TEST_F(DirectKernel, RandomScenesMatchDoublePrecisionHost) {
 
 // Every device path (image or buffer LID table, scalar or float8 kernel) on this device, so a
 // GPU's path is exercised even where CI has only a CPU.
-TEST_F(DirectKernel, EveryKernelPathMatchesDoublePrecisionHost) {
+TEST_F(DirectKernel, EveryKernelPathPortCheckVsDoubleHost) {
   const Photometry asym = asymmetric();
   const Photometry irr = irregular();
   RoomSetup s;
@@ -449,7 +452,7 @@ TEST_F(DirectKernel, SensorMatchesHostPointReferenceWithAnyNormal) {
   }
 }
 
-TEST_F(DirectKernel, HostFloatScalarLoopAgreesWithDevice) {
+TEST_F(DirectKernel, PortCheckHostFloatScalarLoopVsDevice) {
   const Photometry irr = irregular();
   RoomSetup s;
   s.room = {6.0, 4.0, 3.0};

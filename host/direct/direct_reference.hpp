@@ -1,7 +1,8 @@
 #pragma once
 // Host implementations of the direct stage with the kernel's rule (docs/direct.md):
-//  - reference_direct_lux: double precision with the model's own bilinear I(C, gamma), the
-//    independent reference of the kernel tests;
+//  - reference_direct_lux: double precision with the model's own bilinear I(C, gamma): a
+//    port check of the kernels (the same rule, so it cannot find a flaw of the rule itself;
+//    tests/test_cell_mean_reference.cpp integrates the cell means independently);
 //  - scalar_direct_lux: a plain single-threaded float loop over the device tables with
 //    std::atan2, the baseline that `luxgrid bench --baseline scalar` times.
 #include <luxgrid/results.hpp>

@@ -1,0 +1,178 @@
+// The direct stage against an independent reference: each texel's cell mean of the bilinear
+// candela table, integrated by a converged midpoint quadrature in double, with no near/far or
+// curvature rule (only the contract's definition: the mean over the cell of I(d) cos / r^2).
+// Cases: narrow Gaussian beams (sigma 4, 8 and 15 degrees) 1.75 m above the working plane on
+// 1 to 25 cm texels, straight down and tilted; an asymmetric table, tilted; a source 2 cm from
+// a wall. Contract promise checked: every texel with E above 1 % of its face's maximum is within
+// 0.1 % of its cell mean.
+//
+// OPEN DEFECT, so both tests are DISABLED_ (ctest lists them as not run): the far rule corrects
+// only the geometric term, not the curvature of the intensity across a cell. Measured worst
+// errors with the current rule, texels above 1 % of the face maximum:
+//   Gaussian sigma 4 deg: 4.7 % at 5 cm, 16 % at 10 cm, 19 % at 25 cm (tilted 25/0/40: 21 %);
+//   sigma 8 deg: 1.1 %, 3.8 %, 4.9 %; sigma 15 deg: 0.22 %, 0.67 %, 1.0 %; sigma 4 at 1 cm: 0.81 %;
+//   the 15 x 5 degree asymmetric table tilted: 2.3 %; 2 cm from a wall: 0.61 %.
+// A per-degree curvature rule (branch wip-narrow-beam-curvature) brings every case here under
+// 2.2e-4, but sub-samples steep cut-offs so finely that bench/office8.json costs 600 ms per
+// update instead of 7 ms; docs/direct.md says what remains to be done.
+#include <gtest/gtest.h>
+
+#include <luxgrid/photometry.hpp>
+#include <luxgrid/results.hpp>
+#include <luxgrid/scene.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <vector>
+
+#include "host/direct/direct_engine.hpp"
+#include "support/device_fixture.hpp"
+
+namespace luxgrid {
+namespace {
+
+constexpr double k_pi = 3.14159265358979323846;
+
+Photometry table(std::vector<double> c, std::vector<double> g, const std::function<double(double, double)>& f) {
+  std::vector<double> cd;
+  for (double ci : c)
+    for (double gi : g) cd.push_back(f(ci, gi));
+  return photometry_from_table(c, g, cd, "reference-table");
+}
+
+std::vector<double> steps(double from, double to, double step) {
+  std::vector<double> v;
+  for (double x = from; x <= to + 1e-9; x += step) v.push_back(x);
+  return v;
+}
+
+// A rotationally symmetric Gaussian beam I = I0 exp(-gamma^2 / (2 sigma^2)), tabulated every
+// 0.5 degrees (as narrow-beam data sheets are), scaled to 1000 lm.
+Photometry gaussian_beam(double sigma_deg) {
+  const Photometry unit =
+      table({0.0}, steps(0, 180, 0.5), [&](double, double g) { return std::exp(-g * g / (2 * sigma_deg * sigma_deg)); });
+  const double scale = 1000.0 / integrate_flux(unit).total_lm;
+  return table({0.0}, steps(0, 180, 0.5),
+               [&](double, double g) { return scale * std::exp(-g * g / (2 * sigma_deg * sigma_deg)); });
+}
+
+// Asymmetric in C and gamma, on a 15 x 5 degree grid: 400 (1 + 0.8 sin(gamma) cos C) cos^2(gamma)
+// below. The sin(gamma) keeps the nadir value one value for every C, as for any physical
+// luminaire (a table whose pole value depends on C has no single intensity straight down).
+Photometry asymmetric_table() {
+  return table(steps(0, 360, 15), steps(0, 180, 5), [](double c, double g) {
+    const double gr = g * k_pi / 180;
+    return g <= 90 ? 400.0 * (1 + 0.8 * std::sin(gr) * std::cos(c * k_pi / 180)) * std::pow(std::cos(gr), 2) : 0.0;
+  });
+}
+
+// Point illuminance at p on a face with unit normal n from a luminaire at lp with frame R.
+double point_lux(const Photometry& photometry, const Vec3& lp, const Mat3& R, const Vec3& p, const Vec3& n) {
+  const Vec3 d{p[0] - lp[0], p[1] - lp[1], p[2] - lp[2]};
+  const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  const double cos_t = -(d[0] * n[0] + d[1] * n[1] + d[2] * n[2]) / std::sqrt(r2);
+  if (cos_t <= 0) return 0.0;
+  // Local direction R^T d; gamma from local -z, C from local +x toward +y.
+  const double x = R[0][0] * d[0] + R[1][0] * d[1] + R[2][0] * d[2];
+  const double y = R[0][1] * d[0] + R[1][1] * d[1] + R[2][1] * d[2];
+  const double z = R[0][2] * d[0] + R[1][2] * d[1] + R[2][2] * d[2];
+  const double gamma = std::atan2(std::hypot(x, y), -z) * 180 / k_pi;
+  double c = std::atan2(y, x) * 180 / k_pi;
+  if (c < 0) c += 360;
+  return photometry.intensity_cd(c, gamma) * cos_t / r2;
+}
+
+// Cell mean by the m x m midpoint rule, m doubling from 4 until two estimates agree to 2e-6
+// (the midpoint rule's error then is a third of that), at most m = 1024.
+double cell_mean(const std::function<double(const Vec3&)>& E, const FaceGrid& g, int iu, int iv) {
+  double previous = -1;
+  for (int m = 4; m <= 1024; m *= 2) {
+    double sum = 0;
+    for (int j = 0; j < m; ++j) {
+      for (int i = 0; i < m; ++i) {
+        const double a = (iu + (i + 0.5) / m) * g.du, b = (iv + (j + 0.5) / m) * g.dv;
+        const Vec3 p{g.origin[0] + a * g.u_axis[0] + b * g.v_axis[0], g.origin[1] + a * g.u_axis[1] + b * g.v_axis[1],
+                     g.origin[2] + a * g.u_axis[2] + b * g.v_axis[2]};
+        sum += E(p);
+      }
+    }
+    const double mean = sum / (static_cast<double>(m) * m);
+    if (previous >= 0 && std::fabs(mean - previous) <= 2e-6 * std::max(mean, 1e-12)) return mean;
+    previous = mean;
+  }
+  return previous;
+}
+
+class CellMeanReference : public test::DeviceTest {
+ protected:
+  struct Case {
+    const char* what;
+    const Photometry* photometry;
+    Vec3 position, rotation_deg;
+    double texel;
+    std::vector<Face> faces;  // checked faces
+  };
+
+  // Worst relative error over the texels of `faces` above 1 % of that face's maximum.
+  double worst_error(const Case& c) {
+    const Room room{4.0, 3.0, 3.0};
+    const auto grids = make_face_grids(room, 0.85, c.texel);
+    detail::DirectEngine engine(runtime(), grids, 0.85, std::max(0.9, c.position[2]), {c.photometry}, 1);
+    engine.set_luminaires({{c.position, c.rotation_deg, 1.0, 0}});
+    detail::DirectRun out;
+    engine.run(out);
+    const Mat3 R = luminaire_rotation_matrix(c.rotation_deg);
+    double worst = 0;
+    std::size_t first = 0, checked = 0;
+    for (const FaceGrid& g : grids) {
+      const bool wanted = std::find(c.faces.begin(), c.faces.end(), g.face) != c.faces.end();
+      if (wanted) {
+        float face_max = 0;
+        for (std::size_t i = 0; i < g.texel_count(); ++i) face_max = std::max(face_max, out.direct_lux[first + i]);
+        const auto E = [&](const Vec3& p) { return point_lux(*c.photometry, c.position, R, p, g.normal); };
+        for (int iv = 0; iv < g.nv; ++iv) {
+          for (int iu = 0; iu < g.nu; ++iu) {
+            const float device = out.direct_lux[first + static_cast<std::size_t>(iv * g.nu + iu)];
+            if (device <= 0.01f * face_max) continue;
+            const double ref = cell_mean(E, g, iu, iv);
+            const double rel = std::fabs(device - ref) / ref;
+            worst = std::max(worst, rel);
+            ++checked;
+            EXPECT_LT(rel, 1e-3) << c.what << ": " << face_name(g.face) << " texel (" << iu << ", " << iv << ") device "
+                                 << device << " reference " << ref;
+          }
+        }
+      }
+      first += g.texel_count();
+    }
+    EXPECT_GT(checked, 0u) << c.what;
+    std::printf("%-44s texel %5.3f m: %6zu texels, worst %.2e\n", c.what, c.texel, checked, worst);
+    return worst;
+  }
+};
+
+TEST_F(CellMeanReference, DISABLED_NarrowBeamsHoldTheirCellMeans) {
+  const Photometry b4 = gaussian_beam(4), b8 = gaussian_beam(8), b15 = gaussian_beam(15);
+  const Vec3 down{2.0, 1.5, 2.6};  // 1.75 m above the working plane at 0.85 m
+  for (double texel : {0.05, 0.10, 0.25}) {
+    worst_error({"gaussian sigma 4 deg, down", &b4, down, {0, 0, 0}, texel, {Face::workplane}});
+    worst_error({"gaussian sigma 8 deg, down", &b8, down, {0, 0, 0}, texel, {Face::workplane}});
+    worst_error({"gaussian sigma 15 deg, down", &b15, down, {0, 0, 0}, texel, {Face::workplane}});
+    worst_error({"gaussian sigma 4 deg, tilted 25/0/40", &b4, down, {25, 0, 40}, texel, {Face::workplane}});
+  }
+  worst_error({"gaussian sigma 4 deg, down", &b4, down, {0, 0, 0}, 0.01, {Face::workplane}});
+  // Aimed at a wall: the beam lands on wall_x1, 2 m away.
+  worst_error({"gaussian sigma 8 deg, at wall_x1", &b8, down, {0, -90, 0}, 0.05, {Face::wall_x1}});
+}
+
+TEST_F(CellMeanReference, DISABLED_AsymmetricTiltedAndNearAWall) {
+  const Photometry asym = asymmetric_table();
+  worst_error({"asymmetric, tilted 30/20/45", &asym, {2.0, 1.5, 2.4}, {30, 20, 45}, 0.1, {Face::workplane, Face::floor}});
+  worst_error({"asymmetric, 2 cm from wall_y0", &asym, {2.0, 0.02, 2.4}, {0, 0, 0}, 0.05,
+               {Face::wall_y0, Face::floor, Face::workplane}});
+}
+
+}  // namespace
+}  // namespace luxgrid
