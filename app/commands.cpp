@@ -162,6 +162,7 @@ void register_commands(CommandLine& cl) {
   compute->add_flag("-q,--quiet", c.quiet, "No progress indication on stderr");
 
   register_bench_command(app, cl.bench);
+  register_sweep_command(app, cl.sweep);
   register_view_command(app, cl.view);
 }
 
@@ -171,6 +172,7 @@ int run_selected(CommandLine& cl) {
   if (app.got_subcommand("photometry")) return cmd_photometry(cl.photometry);
   if (app.got_subcommand("compute")) return cmd_compute(cl.compute);
   if (app.got_subcommand("bench")) return run_bench_command(cl.bench);
+  if (app.got_subcommand("sweep")) return run_sweep_command(cl.sweep);
   if (app.got_subcommand("view")) return run_view_command(cl.view);
   return 2;
 }

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "app/bench_command.hpp"
+#include "app/sweep_command.hpp"
 #include "app/view_command.hpp"
 
 namespace luxgrid::cli {
@@ -29,6 +30,7 @@ struct CommandLine {
   PhotometryOptions photometry;
   ComputeOptions compute;
   BenchOptions bench;
+  SweepOptions sweep;
   ViewOptions view;
 };
 

@@ -555,8 +555,9 @@ Scene read_scene_json(const json& doc, const std::string& where) {
 // ---------------------------------------------------------------------------------------------
 // Photometry (stage 3)
 
-void load_photometry(Scene& s, const std::string& where, const std::string& base_dir) {
-  std::map<std::string, std::shared_ptr<const Photometry>> loaded;      // by canonical path
+void load_photometry(Scene& s, const std::string& where, const std::string& base_dir, PhotometryCache* cache) {
+  PhotometryCache local;
+  std::map<std::string, std::shared_ptr<const Photometry>>& loaded = (cache ? cache : &local)->by_path;  // canonical path
   std::map<std::string, std::shared_ptr<const Photometry>> as_written;  // spares the file system
   for (std::size_t i = 0; i < s.luminaires.size(); ++i) {
     LuminaireSpec& l = s.luminaires[i];
@@ -620,12 +621,13 @@ long long requested_texel_count(const Room& room, double texel_size) {
   return static_cast<long long>(n);
 }
 
-Scene parse_scene(const std::string& json_text, const std::string& file_name, const std::string& base_dir) {
+Scene parse_scene(const std::string& json_text, const std::string& file_name, const std::string& base_dir,
+                  PhotometryCache* cache) {
   const std::string& where = file_name;
   Scene s = read_scene_json(parse_json(json_text, where), where);
   s.source_file = file_name;
   check_rules(s, where, /*photometry_loaded=*/false);
-  load_photometry(s, where, base_dir);
+  load_photometry(s, where, base_dir, cache);
   for (std::size_t i = 0; i < s.luminaires.size(); ++i) check_photometry(where, s.luminaires[i], i);
   return s;
 }

@@ -7,6 +7,7 @@
 #include <luxgrid/photometry.hpp>
 
 #include <array>
+#include <map>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -115,8 +116,16 @@ long long requested_texel_count(const Room& room, double texel_size);
 /// scene file). Throws InputError naming the file and the JSON pointer.
 Scene load_scene(const std::string& path);
 
+/// Photometric files already read, by canonical path: hand the same cache to several
+/// parse_scene calls (a sweep's variants) and each file is read once.
+struct PhotometryCache {
+  std::map<std::string, std::shared_ptr<const Photometry>> by_path;
+};
+
 /// Parses scene JSON text; `file_name` is used in messages and `base_dir` resolves photometry.
-Scene parse_scene(const std::string& json_text, const std::string& file_name, const std::string& base_dir);
+/// With `cache`, photometric files already in it are not read again, and new ones are added.
+Scene parse_scene(const std::string& json_text, const std::string& file_name, const std::string& base_dir,
+                  PhotometryCache* cache = nullptr);
 
 /// Checks every contract rule on a scene built in code (photometry must be loaded).
 /// Messages use the JSON pointer of the offending value, prefixed by `scene.name`.
