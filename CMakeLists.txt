@@ -13,6 +13,7 @@ option(LUXGRID_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(LUXGRID_BUILD_TESTS "Build the test suite" ON)
 option(LUXGRID_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(LUXGRID_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(LUXGRID_BUILD_PYTHON "Build the Python extension (pip install . sets this; needs nanobind)" OFF)
 set(LUXGRID_REAL_PHOTOMETRY_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/photometry/real"
     CACHE PATH "Folder of real IES/LDT files for the parser tests (skipped when absent)")
 
@@ -50,6 +51,9 @@ endif()
 # the generated file is compiled: a custom command output is visible in its own folder only.
 
 add_subdirectory(host)
+if(LUXGRID_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # The viewer comes before app/: app/CMakeLists.txt links luxgrid_viewer only if the target exists.
 if(LUXGRID_BUILD_VIEWER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/viewer/CMakeLists.txt)

@@ -63,20 +63,6 @@ Axis parse_axis(const std::string& text, const json& scene) {
   return a;
 }
 
-// Everything of a scene that the engine's geometry, grids, reflectances and photometry depend
-// on: the scene without the luminaire poses and fluxes, plus the effective luminaire plane.
-std::string geometry_key(const Scene& s) {
-  json j = json::parse(scene_to_json(s));
-  for (auto& l : j["luminaires"]) {
-    l.erase("position");
-    l.erase("rotation_deg");
-    l.erase("flux_lm");
-    l.erase("multiplier");
-  }
-  j["effective_luminaire_plane_height"] = s.effective_luminaire_plane_height();
-  return j.dump();
-}
-
 class VariantRunner {
  public:
   VariantRunner(const SweepOptions& o, std::string base_dir) : options_(o), base_dir_(std::move(base_dir)) {}
@@ -86,7 +72,7 @@ class VariantRunner {
     json line = {{"variant", index}, {"set", set}};
     try {
       Scene scene = parse_scene(doc.dump(), options_.scene_file, base_dir_, &photometry_);
-      const std::string key = geometry_key(scene);
+      const std::string key = scene_geometry_key(scene);
       if (!engine_ || key != key_) {
         engine_.reset();
         EngineOptions eo;

@@ -709,4 +709,17 @@ double luminaire_candela_scale(const LuminaireSpec& l) {
   return l.multiplier * (*l.flux_lm / denominator);
 }
 
+std::string scene_geometry_key(const Scene& s) {
+  nlohmann::json j = nlohmann::json::parse(scene_to_json(s));
+  for (auto& l : j["luminaires"]) {
+    l.erase("position");
+    l.erase("rotation_deg");
+    l.erase("flux_lm");
+    l.erase("multiplier");
+  }
+  // The implied luminaire plane (mean luminaire z) moves with the poses and sets the bands.
+  j["effective_luminaire_plane_height"] = s.effective_luminaire_plane_height();
+  return j.dump();
+}
+
 }  // namespace luxgrid

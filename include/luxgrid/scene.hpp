@@ -134,6 +134,11 @@ void validate_scene(const Scene& scene);
 /// The scene as `luxgrid-scene/1` JSON text (what the viewer's "save" writes).
 std::string scene_to_json(const Scene& scene);
 
+/// Everything of a scene that an Engine's geometry, grids, reflectances and photometry depend
+/// on: two scenes with the same key differ at most in luminaire poses and fluxes, so one
+/// Engine serves both through set_luminaire_pose and set_luminaire_flux (sweeps use this).
+std::string scene_geometry_key(const Scene& scene);
+
 /// The photometry of luminaire `i` with the scene's flux scaling and multiplier applied:
 /// candela times multiplier, times flux_lm / rated_lumens when flux_lm is given
 /// (for absolute photometry: flux_lm / integrated luminaire lumens).
