@@ -80,14 +80,7 @@ class VariantRunner {
         engine_ = std::make_unique<Engine>(std::move(scene), eo);
         key_ = key;
       } else {
-        for (std::size_t i = 0; i < scene.luminaires.size(); ++i) {
-          const LuminaireSpec& want = scene.luminaires[i];
-          const LuminaireSpec& have = engine_->scene().luminaires[i];
-          if (want.position != have.position || want.rotation_deg != have.rotation_deg)
-            engine_->set_luminaire_pose(i, want.position, want.rotation_deg);
-          if (want.flux_lm != have.flux_lm || want.multiplier != have.multiplier)
-            engine_->set_luminaire_flux(i, want.flux_lm, want.multiplier);
-        }
+        engine_->set_luminaires_from(scene);
       }
       line["summary"] = json::parse(results_summary_json(engine_->compute()));
     } catch (const InputError& e) {

@@ -183,19 +183,8 @@ NB_MODULE(_luxgrid, m) {
           "index"_a, "flux_lm"_a = nb::none(), "multiplier"_a = 1.0)
       .def(
           "update_from",
-          [](luxgrid::Engine& e, const luxgrid::Scene& s) {
-            // A sweep's variant of the same geometry: apply its luminaire poses and fluxes.
-            if (luxgrid::scene_geometry_key(s) != luxgrid::scene_geometry_key(e.scene()))
-              throw luxgrid::InputError("update_from: the scene differs in more than luminaire poses and fluxes");
-            for (std::size_t i = 0; i < s.luminaires.size(); ++i) {
-              const auto& want = s.luminaires[i];
-              const auto& have = e.scene().luminaires[i];
-              if (want.position != have.position || want.rotation_deg != have.rotation_deg)
-                e.set_luminaire_pose(i, want.position, want.rotation_deg);
-              if (want.flux_lm != have.flux_lm || want.multiplier != have.multiplier)
-                e.set_luminaire_flux(i, want.flux_lm, want.multiplier);
-            }
-          },
+          &luxgrid::Engine::set_luminaires_from,
+          "Takes the luminaire poses and fluxes of a scene of the same geometry (a sweep's variant).",
           "scene"_a)
       .def_prop_ro("device_name", &luxgrid::Engine::device_name)
       .def_prop_ro("indirect_mode", &luxgrid::Engine::indirect_mode)

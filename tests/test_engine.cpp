@@ -323,5 +323,23 @@ TEST_F(EnginePath, SolverReportsItsResidualAndIterations) {
   EXPECT_EQ(engine.compute().solver.method, "none");
 }
 
+// A sweep's step: the poses and fluxes of a scene of the same geometry give the numbers a fresh
+// engine of that scene gives; a scene of another geometry is refused and changes nothing.
+TEST_F(EnginePath, SetLuminairesFromASceneOfTheSameGeometry) {
+  Scene s = cie_cube(0.5);
+  Engine engine(s);
+  Scene moved = s;
+  moved.luminaires[0].position = {1.5, 2.5, 2.0};  // same z: the implied luminaire plane stays
+  moved.luminaires[0].multiplier = 0.5;
+  engine.set_luminaires_from(moved);
+  const Results a = engine.compute(), b = Engine(moved).compute();
+  EXPECT_EQ(a.workplane.mean_lux, b.workplane.mean_lux);
+  EXPECT_EQ(a.surface(Surface::ceiling).total_flux_lm, b.surface(Surface::ceiling).total_flux_lm);
+  Scene other = moved;
+  other.reflectance.walls = 0.3;
+  EXPECT_THROW(engine.set_luminaires_from(other), InputError);
+  EXPECT_EQ(engine.compute().workplane.mean_lux, a.workplane.mean_lux);
+}
+
 }  // namespace
 }  // namespace luxgrid

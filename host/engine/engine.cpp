@@ -314,6 +314,19 @@ void Engine::set_luminaire_flux(std::size_t index, std::optional<double> flux_lm
   });
 }
 
+void Engine::set_luminaires_from(const Scene& other) {
+  if (scene_geometry_key(other) != scene_geometry_key(impl_->scene))
+    throw InputError("the scene differs from the engine's in more than luminaire poses and fluxes");
+  for (std::size_t i = 0; i < other.luminaires.size(); ++i) {
+    const LuminaireSpec& want = other.luminaires[i];
+    const LuminaireSpec& have = impl_->scene.luminaires[i];
+    if (want.position != have.position || want.rotation_deg != have.rotation_deg)
+      set_luminaire_pose(i, want.position, want.rotation_deg);
+    if (want.flux_lm != have.flux_lm || want.multiplier != have.multiplier)
+      set_luminaire_flux(i, want.flux_lm, want.multiplier);
+  }
+}
+
 ScalarBaseline Engine::run_scalar_baseline() {
   auto& d = *impl_->direct;
   if (impl_->last_run.direct_lux.size() != d.texel_count()) impl_->compute();

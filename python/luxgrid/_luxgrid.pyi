@@ -93,7 +93,8 @@ class Engine:
 
     def set_luminaire_flux(self, index: int, flux_lm: float | None = None, multiplier: float = 1.0) -> None: ...
 
-    def update_from(self, scene: Scene) -> None: ...
+    def update_from(self, scene: Scene) -> None:
+        """Takes the luminaire poses and fluxes of a scene of the same geometry (a sweep's variant)."""
 
     @property
     def device_name(self) -> str: ...
