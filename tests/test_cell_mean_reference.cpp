@@ -12,7 +12,7 @@
 //   Gaussian sigma 4 deg: 4.7 % at 5 cm, 16 % at 10 cm, 19 % at 25 cm (tilted 25/0/40: 21 %);
 //   sigma 8 deg: 1.1 %, 3.8 %, 4.9 %; sigma 15 deg: 0.22 %, 0.67 %, 1.0 %; sigma 4 at 1 cm: 0.81 %;
 //   the 15 x 5 degree asymmetric table tilted: 2.3 %; 2 cm from a wall: 0.61 %.
-// A per-degree curvature rule (branch wip-narrow-beam-curvature) brings every case here under
+// A per-degree curvature rule (docs/wip/narrow-beam-curvature.patch) brings every case here under
 // 2.2e-4, but sub-samples steep cut-offs so finely that bench/office8.json costs 600 ms per
 // update instead of 7 ms; docs/direct.md says what remains to be done.
 #include <gtest/gtest.h>
