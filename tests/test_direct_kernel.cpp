@@ -85,6 +85,26 @@ class DirectKernel : public test::DeviceTest {
     engine.run(out);
     return out;
   }
+  // Runs `s` on every device path (image or buffer LID table, scalar or float8 kernel) that
+  // this device offers, and hands each run to `check` with a trace naming the path.
+  template <class Check>
+  void for_each_kernel_path(const RoomSetup& s, const Check& check) {
+    grids_ = make_face_grids(s.room, s.workplane, s.texel);
+    for (bool image : {false, true}) {
+      for (bool vector : {false, true}) {
+        if (image && !runtime().info().image_support) continue;
+        detail::DirectEngine engine(runtime(), grids_, s.workplane, s.luminaire_plane, s.lids, s.luminaires.size(),
+                                    {image, vector});
+        ASSERT_EQ(engine.lid_in_image(), image);
+        ASSERT_EQ(engine.uses_vector_kernel(), vector);
+        engine.set_luminaires(s.luminaires);
+        detail::DirectRun out;
+        engine.run(out);
+        SCOPED_TRACE(std::string(image ? "image" : "buffer") + (vector ? " float8" : " scalar"));
+        check(out);
+      }
+    }
+  }
   std::array<FaceGrid, k_face_count> grids_;
 };
 
@@ -356,20 +376,7 @@ TEST_F(DirectKernel, EveryKernelPathPortCheckVsDoubleHost) {
                   {{2.5, 3.2, 2.7}, {0, 0, 0}, 0.7, 0}};
   grids_ = make_face_grids(s.room, s.workplane, s.texel);
   const auto ref = detail::reference_direct_lux(grids_, reference_of(s));
-  for (bool image : {false, true}) {
-    for (bool vector : {false, true}) {
-      if (image && !runtime().info().image_support) continue;
-      detail::DirectEngine engine(runtime(), grids_, s.workplane, s.luminaire_plane, s.lids, s.luminaires.size(),
-                                  {image, vector});
-      ASSERT_EQ(engine.lid_in_image(), image);
-      ASSERT_EQ(engine.uses_vector_kernel(), vector);
-      engine.set_luminaires(s.luminaires);
-      detail::DirectRun out;
-      engine.run(out);
-      SCOPED_TRACE(std::string(image ? "image" : "buffer") + (vector ? " float8" : " scalar"));
-      expect_matches_reference(out, ref, 1e-4);
-    }
-  }
+  for_each_kernel_path(s, [&](const detail::DirectRun& out) { expect_matches_reference(out, ref, 1e-4); });
 }
 
 // Tables that do not cover the sphere: every kernel path must be dark outside the measured gamma
@@ -389,18 +396,7 @@ TEST_F(DirectKernel, MeasuredGammaRangeIsDarkOutsideOnEveryPath) {
                   {{2.5, 1.7, 1.2}, {0, 0, 0}, 1.0, 1}};
   grids_ = make_face_grids(s.room, s.workplane, s.texel);
   const auto ref = detail::reference_direct_lux(grids_, reference_of(s));
-  for (bool image : {false, true}) {
-    for (bool vector : {false, true}) {
-      if (image && !runtime().info().image_support) continue;
-      detail::DirectEngine engine(runtime(), grids_, s.workplane, s.luminaire_plane, s.lids, s.luminaires.size(),
-                                  {image, vector});
-      engine.set_luminaires(s.luminaires);
-      detail::DirectRun out;
-      engine.run(out);
-      SCOPED_TRACE(std::string(image ? "image" : "buffer") + (vector ? " float8" : " scalar"));
-      expect_matches_reference(out, ref, 1e-4);
-    }
-  }
+  for_each_kernel_path(s, [&](const detail::DirectRun& out) { expect_matches_reference(out, ref, 1e-4); });
   // The downlight alone, unrotated: nothing reaches the ceiling, and the six faces receive the
   // table's own flux (integrated over 0..90 only).
   s.luminaires = {{{1.2, 1.1, 1.9}, {0, 0, 0}, 1.0, 0}};
