@@ -5,6 +5,7 @@
 #
 # usage: bash bad_scenes.sh <luxgrid-binary> <source-dir> <work-dir>
 set -u
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 
 if [ $# -ne 3 ]; then
   echo "usage: bash $0 <luxgrid-binary> <source-dir> <work-dir>" >&2
@@ -17,18 +18,9 @@ work=$(cd "$work" && pwd)
 cd "$work" || exit 1
 rm -rf ./out_* ./lum ./*.json ./*.stderr ./*.stdout
 
-# An isotropic source, 79.577 cd = 1000 lm (IES LM-63-2002, TILT=NONE, relative photometry).
-mkdir -p lum
-cat > lum/iso.ies <<'IES'
-IESNA:LM-63-2002
-[TEST] isotropic test source
-TILT=NONE
-1 1000 1 3 1 1 2 0 0 0
-1 1 0
-0 90 180
-0
-79.577 79.577 79.577
-IES
+# An isotropic source, 79.577 cd = 1000 lm.
+source "$here/lib/photometry.sh"
+write_isotropic_ies lum/iso.ies
 
 # A valid scene; each case below replaces one of its lines.
 ROOM='"room": {"length": 6.0, "width": 4.0, "height": 3.0},'

@@ -3,6 +3,8 @@
 # file's warnings once, and summary.json lists them per luminaire in luminaires.items.
 # usage: bash reader_warnings.sh <luxgrid-binary> <source-dir> <work-dir>
 set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+source "$here/lib/photometry.sh"
 luxgrid=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 work=$3
 rm -rf "$work" && mkdir -p "$work/lum" && cd "$work"
@@ -19,16 +21,7 @@ TILT=NONE
 0
 100 -5 -2
 IES
-cat > lum/iso.ies <<'IES'
-IESNA:LM-63-2002
-[TEST] isotropic test source
-TILT=NONE
-1 1000 1 3 1 1 2 0 0 0
-1 1 0
-0 90 180
-0
-79.577 79.577 79.577
-IES
+write_isotropic_ies lum/iso.ies
 cat > scene.json <<'JSON'
 {"format": "luxgrid-scene/1", "name": "warn", "room": {"length": 4, "width": 3, "height": 2.8},
  "reflectance": {"ceiling": 0.7, "walls": 0.5, "workplane": 0.2}, "texel_size": 0.1,
