@@ -68,8 +68,9 @@ struct PyFace {
   }
 };
 
-luxgrid::Scene scene_from_dict(nb::handle d, const std::string& base_dir, const std::string& file_name) {
-  return luxgrid::parse_scene(json_dumps(d), file_name, base_dir);
+luxgrid::Scene scene_from_dict(nb::handle d, const std::string& base_dir, const std::string& file_name,
+                               luxgrid::PhotometryCache* cache) {
+  return luxgrid::parse_scene(json_dumps(d), file_name, base_dir, cache);
 }
 
 }  // namespace
@@ -97,10 +98,17 @@ NB_MODULE(_luxgrid, m) {
     }
   });
 
+  nb::class_<luxgrid::PhotometryCache>(m, "PhotometryCache",
+                                       "Photometric files already read: pass one to several Scene.from_dict calls "
+                                       "(a sweep's variants) and each file is read once.")
+      .def(nb::init<>())
+      .def("__len__", [](const luxgrid::PhotometryCache& c) { return c.by_path.size(); });
+
   nb::class_<luxgrid::Scene>(m, "Scene", "A luxgrid-scene/1 scene, validated, with its photometry loaded.")
       .def_static("from_dict", &scene_from_dict, "d"_a, "base_dir"_a = ".", "file_name"_a = "<dict>",
+                  "cache"_a = nb::none(),
                   "The scene of a dict in the scene-file format; photometry paths relative to base_dir, "
-                  "file_name in messages.")
+                  "file_name in messages; files already in `cache` (a PhotometryCache) are not read again.")
       .def("to_dict", [](const luxgrid::Scene& s) { return json_loads(luxgrid::scene_to_json(s)); })
       .def_prop_ro("name", [](const luxgrid::Scene& s) { return s.name; })
       .def_prop_ro("luminaire_count", [](const luxgrid::Scene& s) { return s.luminaires.size(); })

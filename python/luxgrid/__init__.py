@@ -12,6 +12,7 @@ from ._luxgrid import (  # noqa: F401
     Error,
     Face,
     InputError,
+    PhotometryCache,
     Results,
     Scene,
     __version__,
@@ -20,5 +21,5 @@ from ._luxgrid import (  # noqa: F401
 )
 from ._sweep import sweep  # noqa: F401
 
-__all__ = ["DeviceError", "Engine", "Error", "Face", "InputError", "Results", "Scene", "load_scene",
+__all__ = ["DeviceError", "Engine", "Error", "Face", "InputError", "PhotometryCache", "Results", "Scene", "load_scene",
            "read_photometry", "sweep"]

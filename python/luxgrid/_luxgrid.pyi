@@ -18,13 +18,22 @@ class DeviceError(Error):
     """An OpenCL failure: a kernel build error with its log, out of device memory."""
 
 
+class PhotometryCache:
+    """
+    Photometric files already read: pass one to several Scene.from_dict calls (a sweep's variants) and each file is read once.
+    """
+
+    def __init__(self) -> None: ...
+
+    def __len__(self) -> int: ...
+
 class Scene:
     """A luxgrid-scene/1 scene, validated, with its photometry loaded."""
 
     @staticmethod
-    def from_dict(d: object, base_dir: str = '.', file_name: str = '<dict>') -> Scene:
+    def from_dict(d: object, base_dir: str = '.', file_name: str = '<dict>', cache: PhotometryCache | None = None) -> Scene:
         """
-        The scene of a dict in the scene-file format; photometry paths relative to base_dir, file_name in messages.
+        The scene of a dict in the scene-file format; photometry paths relative to base_dir, file_name in messages; files already in `cache` (a PhotometryCache) are not read again.
         """
 
     def to_dict(self) -> object: ...

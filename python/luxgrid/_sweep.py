@@ -13,7 +13,7 @@ import json
 import os
 from typing import Any, Dict, List, Optional, Sequence
 
-from ._luxgrid import Engine, InputError, Scene
+from ._luxgrid import Engine, InputError, PhotometryCache, Scene
 
 _SUMMARY_COLUMNS = [
     ("workplane.mean_lux", ("workplane", "mean_lux")),
@@ -24,8 +24,10 @@ _SUMMARY_COLUMNS = [
     ("utilance", ("utilance",)),
 ]
 
-# Per process: geometry key -> Engine. Dask workers are processes that live across tasks.
+# Per process: geometry key -> Engine, and the photometric files read so far (each is read once
+# per process, as in the CLI sweep). Dask workers are processes that live across tasks.
 _ENGINES: Dict[str, Engine] = {}
+_PHOTOMETRY = PhotometryCache()
 # Engines hold OpenCL contexts: release them before the interpreter tears the module down.
 atexit.register(_ENGINES.clear)
 
@@ -36,15 +38,20 @@ def _pointer_tokens(pointer: str) -> List[str]:
     return [t.replace("~1", "/").replace("~0", "~") for t in pointer[1:].split("/")]
 
 
-def _set(doc: Any, pointer: str, value: Any) -> None:
+def _parent(doc: Any, pointer: str, what: str):
+    """The node that holds the pointer's last token, and that token."""
     tokens = _pointer_tokens(pointer)
     node = doc
     for t in tokens[:-1]:
         try:
             node = node[int(t)] if isinstance(node, list) else node[t]
-        except (KeyError, IndexError, ValueError):
-            raise InputError(f"{pointer}: {t} is not in the scene") from None
-    last = tokens[-1]
+        except (KeyError, IndexError, ValueError, TypeError):
+            raise InputError(f"{what}{pointer}: {t} is not in the scene") from None
+    return node, tokens[-1]
+
+
+def _set(doc: Any, pointer: str, value: Any) -> None:
+    node, last = _parent(doc, pointer, "")
     if isinstance(node, list):
         try:
             node[int(last)] = value
@@ -57,21 +64,19 @@ def _set(doc: Any, pointer: str, value: Any) -> None:
 
 
 def _check_pointer(doc: Any, pointer: str) -> None:
-    node = doc
-    for t in _pointer_tokens(pointer)[:-1]:
-        try:
-            node = node[int(t)] if isinstance(node, list) else node[t]
-        except (KeyError, IndexError, ValueError, TypeError):
-            raise InputError(f"--set {pointer}: {t} is not in the scene") from None
+    _parent(doc, pointer, "--set ")
 
 
-def _run_batch(base_dir: str, file_name: str, variants: List[Dict[str, Any]]) -> List[Dict[str, Any]]:
-    """Runs variants in order; each is {"variant", "set", "doc"}; returns CLI-style lines."""
+def _run_batch(base_dir: str, file_name: str, variants: List[Dict[str, Any]],
+               photometry: Optional[PhotometryCache] = None) -> List[Dict[str, Any]]:
+    """Runs variants in order; each is {"variant", "set", "doc"}; returns CLI-style lines.
+    Photometric files come from `photometry`, else from this process's cache (Dask workers)."""
+    cache = _PHOTOMETRY if photometry is None else photometry
     lines = []
     for v in variants:
         line: Dict[str, Any] = {"variant": v["variant"], "set": v["set"]}
         try:
-            scene = Scene.from_dict(v["doc"], base_dir, file_name)
+            scene = Scene.from_dict(v["doc"], base_dir, file_name, cache)
             key = scene.geometry_key()
             engine = _ENGINES.get(key)
             if engine is None:
@@ -143,15 +148,16 @@ def sweep(scene, grid: Dict[str, Sequence[Any]], client: Optional[Any] = None):
     good = [v for v in variants if v["doc"] is not None]
     lines = {v["variant"]: {"variant": v["variant"], "set": v["set"], "error": v["error"]}
              for v in variants if v["doc"] is None}
+    photometry = PhotometryCache()  # this sweep's: each file read once here
     if client is None:
-        for line in _run_batch(base_dir, file_name, good):
+        for line in _run_batch(base_dir, file_name, good, photometry):
             lines[line["variant"]] = line
     else:
         workers = max(1, len(client.scheduler_info().get("workers", {})))
         keys = []
         for v in good:
             try:
-                keys.append(Scene.from_dict(v["doc"], base_dir, file_name).geometry_key())
+                keys.append(Scene.from_dict(v["doc"], base_dir, file_name, photometry).geometry_key())
             except InputError:
                 keys.append("invalid")  # reported by the worker, in the variant's line
         groups: Dict[str, List[Dict[str, Any]]] = {}

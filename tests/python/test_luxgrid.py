@@ -145,6 +145,16 @@ def test_sweep_on_a_two_worker_local_cluster_equals_in_process():
     assert remote.equals(local)
 
 
+def test_a_photometry_cache_reads_each_file_once(office):
+    cache = luxgrid.PhotometryCache()
+    d = office.to_dict()
+    a = luxgrid.Scene.from_dict(d, os.path.dirname(OFFICE), office.name, cache)
+    assert len(cache) == 2  # the office uses two photometric files
+    b = luxgrid.Scene.from_dict(d, os.path.dirname(OFFICE), office.name, cache)
+    assert len(cache) == 2
+    assert a.geometry_key() == b.geometry_key() == office.geometry_key()
+
+
 def test_read_photometry_gives_the_model():
     p = luxgrid.read_photometry(os.path.join(ROOT, "examples", "luminaires", "downlight.ies"))
     assert p["candela"].shape == (len(p["c_deg"]), len(p["gamma_deg"]))
