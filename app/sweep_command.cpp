@@ -72,13 +72,11 @@ class VariantRunner {
     json line = {{"variant", index}, {"set", set}};
     try {
       Scene scene = parse_scene(doc.dump(), options_.scene_file, base_dir_, &photometry_);
-      const std::string key = scene_geometry_key(scene);
-      if (!engine_ || key != key_) {
+      if (!engine_ || scene_geometry_key(scene) != engine_->geometry_key()) {
         engine_.reset();
         EngineOptions eo;
         eo.device = options_.device;
         engine_ = std::make_unique<Engine>(std::move(scene), eo);
-        key_ = key;
       } else {
         engine_->set_luminaires_from(scene);
       }
@@ -94,7 +92,6 @@ class VariantRunner {
   std::string base_dir_;
   PhotometryCache photometry_;
   std::unique_ptr<Engine> engine_;
-  std::string key_;
 };
 
 // The variant's document and its "set" object; the first axis varies slowest.

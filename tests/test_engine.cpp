@@ -339,6 +339,17 @@ TEST_F(EnginePath, SetLuminairesFromASceneOfTheSameGeometry) {
   other.reflectance.walls = 0.3;
   EXPECT_THROW(engine.set_luminaires_from(other), InputError);
   EXPECT_EQ(engine.compute().workplane.mean_lux, a.workplane.mean_lux);
+  // The check is against the geometry the engine was built for: a pose that moves the implied
+  // luminaire plane (no luminaire_plane_height in the scene) leaves the engine's bands where
+  // they were, so a scene whose plane is the new mean z is another geometry.
+  Scene implied = cie_cube(0.5);
+  implied.luminaire_plane_height.reset();
+  Engine e2(implied);
+  Scene higher = implied;
+  higher.luminaires[0].position[2] = 2.5;
+  e2.set_luminaire_pose(0, higher.luminaires[0].position, higher.luminaires[0].rotation_deg);
+  EXPECT_NE(scene_geometry_key(higher), e2.geometry_key());
+  EXPECT_THROW(e2.set_luminaires_from(higher), InputError);
 }
 
 }  // namespace

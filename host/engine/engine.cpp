@@ -84,8 +84,13 @@ struct Engine::Impl {
   std::unique_ptr<detail::IndirectSolver> indirect;
   detail::DirectRun last_run;
   detail::IndirectSolution last_solution;
+  // The geometry the engine was built for. Later poses may move the implied luminaire plane of
+  // `scene`, but not the bands and exchange the engine computed, so set_luminaires_from
+  // compares against this, not against the current scene.
+  std::string geometry_key;
 
   Impl(Scene s, const EngineOptions& o) : scene(validated(std::move(s), o)), options(o), runtime(o.device) {
+    geometry_key = scene_geometry_key(scene);
     bands = {scene.workplane_height, scene.effective_luminaire_plane_height()};
     grids = make_face_grids(scene.room, bands.workplane_height, scene.texel_size);
 
@@ -314,8 +319,10 @@ void Engine::set_luminaire_flux(std::size_t index, std::optional<double> flux_lm
   });
 }
 
+const std::string& Engine::geometry_key() const { return impl_->geometry_key; }
+
 void Engine::set_luminaires_from(const Scene& other) {
-  if (scene_geometry_key(other) != scene_geometry_key(impl_->scene))
+  if (scene_geometry_key(other) != impl_->geometry_key)
     throw InputError("the scene differs from the engine's in more than luminaire poses and fluxes");
   for (std::size_t i = 0; i < other.luminaires.size(); ++i) {
     const LuminaireSpec& want = other.luminaires[i];

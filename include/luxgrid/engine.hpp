@@ -76,10 +76,13 @@ class Engine {
   /// Changes the flux scaling of luminaire `index` (flux_lm as in the scene; multiplier > 0).
   void set_luminaire_flux(std::size_t index, std::optional<double> flux_lm, double multiplier);
 
-  /// Takes the luminaire poses and fluxes of `scene`, which must have this engine's geometry
-  /// (scene_geometry_key equal; else InputError, and the engine is unchanged): what a sweep
-  /// does between variants. Only the luminaires that differ are updated.
+  /// Takes the luminaire poses and fluxes of `scene`, which must have the geometry this engine
+  /// was built for (scene_geometry_key equal to the constructor's scene; else InputError, and
+  /// the engine is unchanged): what a sweep does between variants. Only the luminaires that
+  /// differ are updated.
   void set_luminaires_from(const Scene& scene);
+  /// scene_geometry_key of the scene the engine was built for.
+  const std::string& geometry_key() const;
 
   /// Times the scalar host loop on the same tables and compares it with the last compute().
   ScalarBaseline run_scalar_baseline();
