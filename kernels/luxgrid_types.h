@@ -49,6 +49,41 @@ typedef cl_int lg_int;
 #define LG_SUBCELLS_PER_RATIO 12.0f
 #define LG_MAX_SUBCELLS 16
 
+/* Curvature refinement (docs/direct.md, "The intensity's variation across a cell"). The
+ * bilinear table is linear in gamma and in C between nodes, so a cell's centre value misses
+ * its mean only where the cell spans kinks of the table (slope changes at nodes), a step (the
+ * end of the measured range), or where a slope meets the curvature of the map from the face to
+ * (C, gamma). Per distribution, tables of kink strengths bound each of these. A texel whose
+ * bound exceeds LG_CURV_TOL of max(its value, LG_CURV_RELEVANT x its face's maximum) is
+ * recomputed with n_u x n_v sub-cells, n per axis from that axis's part of the bound (kink and
+ * curvature errors fall as 1/n^2, a step's as 1/n), at most LG_MAX_REFINE. The contract
+ * promises 0.1 % for texels above 1 % of their face's maximum; LG_CURV_TOL keeps a fifth of
+ * that in reserve for float arithmetic and the estimate of the texel's value. */
+#define LG_CURV_TOL 8.0e-4f
+#define LG_CURV_RELEVANT 0.01f
+#define LG_MAX_REFINE 64
+/* Adaptive refinement: at most LG_REFINE_DEPTH halvings of a cell, on a stack of at most
+ * LG_REFINE_STACK parts (each level adds at most 3), and at most LG_REFINE_BUDGET parts
+ * evaluated per luminaire and texel. */
+#define LG_REFINE_DEPTH 10
+#define LG_REFINE_STACK 32
+#define LG_REFINE_BUDGET 1024
+/* Layout of one distribution's tables in the angle buffer, from lg_lid.curv. Kink strengths
+ * in gamma are in cd per degree; in C, in cd per degree of arc (the slope change per degree of
+ * C divided by sin(gamma)), so that they stay finite at the poles. */
+#define LG_CURV_G_PER_DEG 4.0f /* gamma bins per degree */
+#define LG_CURV_G_BINS 720
+#define LG_CURV_C_BINS 360 /* C bins of 1 degree */
+#define LG_CURV_BANDS 19   /* gamma bands of 10 degrees (each also covering its neighbours), then all */
+#define LG_CURV_MIN_STEP 0 /* [0] smallest gamma step, [1] smallest C step (degrees) */
+#define LG_CURV_KINK_G 2   /* prefix sums of gamma-kink strength over bins, LG_CURV_G_BINS + 1 */
+#define LG_CURV_SLOPE_G (LG_CURV_KINK_G + LG_CURV_G_BINS + 1) /* largest |dI/dgamma| per bin, LG_CURV_G_BINS */
+#define LG_CURV_KINK_C (LG_CURV_SLOPE_G + LG_CURV_G_BINS) /* per band: prefix sums of C-kink strength, LG_CURV_C_BINS + 1 */
+#define LG_CURV_NODES (LG_CURV_KINK_C + LG_CURV_BANDS * (LG_CURV_C_BINS + 1))
+/* From LG_CURV_NODES: the kink strength at each gamma node (n_gamma), then per band at each C
+ * node (LG_CURV_BANDS x n_c). */
+#define LG_CURV_SIZE(n_c, n_gamma) (LG_CURV_NODES + (n_gamma) + LG_CURV_BANDS * (n_c))
+
 /* One face's texel grid in the flat texel index space. */
 typedef struct {
   lg_float4 origin; /* room coordinates of the corner (u, v) = (0, 0) */
@@ -105,6 +140,12 @@ typedef struct {
    * 0 and 180, so that float rounding past the poles never cuts. */
   lg_float g_lit_lo;
   lg_float g_lit_hi;
+  /* Curvature tables (LG_CURV_SIZE floats) in the angle buffer, and the largest intensity at
+   * each end of the measured range (the step there; 0 when the end is a pole). */
+  lg_int curv;
+  lg_float jump_lo;
+  lg_float jump_hi;
+  lg_int pad0;
 } lg_lid;
 
 /* One sensor: a point with its own normal. */

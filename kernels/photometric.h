@@ -41,14 +41,19 @@ __constant sampler_t lg_lid_sampler = CLK_NORMALIZED_COORDS_FALSE | CLK_ADDRESS_
 #endif
 #define LG_LID_TABLE_ARGS lid_table, lid_pitch
 
-/* I(C, gamma) in the file's candela (before the luminaire's scale) for a direction given in
- * the luminaire's photometric frame: gamma = 0 along -z, C = 0 along +x, C = 90 along +y. */
-LG_INLINE float lg_intensity(lg_lid L, LG_LID_TABLE_PARAM, __global const float* angles, __global const int* luts,
-                          float3 dir) {
+/* C and gamma (degrees) of a direction given in the luminaire's photometric frame: gamma = 0
+ * along -z, C = 0 along +x, C = 90 along +y. */
+LG_INLINE void lg_photometric_angles(float3 dir, float* c_out, float* gamma_out) {
   const float horizontal = sqrt(dir.x * dir.x + dir.y * dir.y);
-  const float gamma = lg_atan2(horizontal, -dir.z) * LG_RAD_TO_DEG;
+  *gamma_out = lg_atan2(horizontal, -dir.z) * LG_RAD_TO_DEG;
   float c = lg_atan2(dir.y, dir.x) * LG_RAD_TO_DEG;
   if (c < 0.0f) c += 360.0f;
+  *c_out = c;
+}
+
+/* I(C, gamma) in the file's candela (before the luminaire's scale). */
+LG_INLINE float lg_intensity_at(lg_lid L, LG_LID_TABLE_PARAM, __global const float* angles, __global const int* luts,
+                                float c, float gamma) {
   int ic, ig;
   float tc, tg;
   lg_locate(angles + L.c_angles, L.n_c, luts + L.c_lut, L.c_lut_size, L.c_lut_scale, L.c_inv_step, c, &ic, &tc);
@@ -65,6 +70,14 @@ LG_INLINE float lg_intensity(lg_lid L, LG_LID_TABLE_PARAM, __global const float*
    * return, so the lookup stays branch-free across work items. */
   const float value = low + (high - low) * tg;
   return (gamma < L.g_lit_lo || gamma > L.g_lit_hi) ? 0.0f : value;
+}
+
+/* I for a direction given in the luminaire's photometric frame. */
+LG_INLINE float lg_intensity(lg_lid L, LG_LID_TABLE_PARAM, __global const float* angles, __global const int* luts,
+                             float3 dir) {
+  float c, gamma;
+  lg_photometric_angles(dir, &c, &gamma);
+  return lg_intensity_at(L, LG_LID_TABLE_ARGS, angles, luts, c, gamma);
 }
 
 /* float8 version of lg_locate and lg_intensity for lg_direct_far8: the same operations, with
@@ -93,15 +106,8 @@ LG_INLINE void lg_locate8(__global const float* ang, int n, __global const int* 
   *t_out = vload8(0, tv);
 }
 
-LG_INLINE float8 lg_intensity8(lg_lid L, LG_LID_TABLE_PARAM, __global const float* angles, __global const int* luts,
-                               float8 dx, float8 dy, float8 dz) {
-  const float8 gamma = lg_atan2_8(sqrt(dx * dx + dy * dy), -dz) * LG_RAD_TO_DEG;
-  float8 c = lg_atan2_8(dy, dx) * LG_RAD_TO_DEG;
-  c = select(c, c + 360.0f, c < 0.0f);
-  int8 ic, ig;
-  float8 tc, tg;
-  lg_locate8(angles + L.c_angles, L.n_c, luts + L.c_lut, L.c_lut_size, L.c_lut_scale, L.c_inv_step, c, &ic, &tc);
-  lg_locate8(angles + L.g_angles, L.n_gamma, luts + L.g_lut, L.g_lut_size, L.g_lut_scale, L.g_inv_step, gamma, &ig, &tg);
+/* The bilinear blend of lg_intensity_at for located angles (ic, tc) and (ig, tg). */
+LG_INLINE float8 lg_fetch8(lg_lid L, LG_LID_TABLE_PARAM, int8 ic, float8 tc, int8 ig, float8 tg, float8 gamma) {
   int xv[8], yv[8];
   vstore8(ic + L.atlas_x, 0, xv);
   vstore8(ig + L.atlas_y, 0, yv);
@@ -117,6 +123,11 @@ LG_INLINE float8 lg_intensity8(lg_lid L, LG_LID_TABLE_PARAM, __global const floa
   const float8 high = i01 + (i11 - i01) * tc;
   const float8 value = low + (high - low) * tg;
   return select(value, (float8)(0.0f), (gamma < L.g_lit_lo) | (gamma > L.g_lit_hi));
+}
+
+/* Width of interval i of an axis (lg_locate's grid). */
+LG_INLINE float lg_interval_width(__global const float* ang, int i, float inv_step) {
+  return inv_step > 0.0f ? 1.0f / inv_step : ang[i + 1] - ang[i];
 }
 
 /* Direction from the luminaire to point p, in the luminaire's photometric frame. */

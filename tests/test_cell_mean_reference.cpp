@@ -174,5 +174,16 @@ TEST_F(CellMeanReference, DISABLED_AsymmetricTiltedAndNearAWall) {
                {Face::wall_y0, Face::floor, Face::workplane}});
 }
 
+// The example office's direct-indirect luminaire (5 degree table with a sharp uplight peak at
+// 130 degrees and a kink at 90): a wide distribution whose kinks alone put centre values up to
+// about 1e-2 off on 5 cm texels near it.
+TEST_F(CellMeanReference, KinkedRealTableNearTheLuminaire) {
+  const Photometry di = read_photometry_file(std::string(LUXGRID_SOURCE_DIR) + "/examples/luminaires/direct-indirect.ies");
+  worst_error({"direct-indirect, 0.4 m below the ceiling", &di, {2.0, 1.5, 2.6}, {0, 0, 90}, 0.05,
+               {Face::ceiling, Face::wall_x0, Face::wall_y0, Face::workplane}});
+  worst_error({"direct-indirect, tilted 10/5/30", &di, {1.0, 1.0, 2.2}, {10, 5, 30}, 0.10,
+               {Face::ceiling, Face::wall_x0, Face::wall_y0, Face::workplane}});
+}
+
 }  // namespace
 }  // namespace luxgrid

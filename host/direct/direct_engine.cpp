@@ -94,7 +94,6 @@ DirectEngine::DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face
   slot_count_ = round_up(static_cast<std::size_t>(last.first_texel) + static_cast<std::size_t>(last.nu) * static_cast<std::size_t>(last.nv),
                          LG_TEXEL_ALIGN);
   luminaire_capacity_ = std::max<std::size_t>(1, luminaire_capacity);
-  near_mark_.assign(slot_count_, 0);
   const std::string device = runtime.display_name();
   try {
     cl::Device& dev = runtime.device();
@@ -128,15 +127,18 @@ DirectEngine::DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face
                                      &build_report_);
     vector_kernel_ = path.vector_kernel.value_or(prefers_explicit_vectors(runtime.info()));
     far_kernel_ = cl::Kernel(program_, vector_kernel_ ? "lg_direct_far8" : "lg_direct_far");
-    near_kernel_ = cl::Kernel(program_, "lg_direct_near");
+    face_max_kernel_ = cl::Kernel(program_, "lg_face_max");
+    select_kernel_ = cl::Kernel(program_, "lg_refine_select");
+    refine_kernel_ = cl::Kernel(program_, "lg_direct_refine");
     flux_kernel_ = cl::Kernel(program_, "lg_flux_partials");
     reduce_kernel_ = cl::Kernel(program_, "lg_reduce_partials");
     sensor_kernel_ = cl::Kernel(program_, "lg_sensors");
 
     // A power of two (the slice reduction needs none, but it keeps the groups aligned), never
     // above what the kernels allow.
-    const std::size_t kernel_max = std::min(far_kernel_.getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(dev),
-                                            flux_kernel_.getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(dev));
+    const std::size_t kernel_max = std::min({far_kernel_.getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(dev),
+                                             flux_kernel_.getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(dev),
+                                             select_kernel_.getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(dev)});
     std::size_t wg = preferred_texel_work_group(runtime.info());
     while (wg > kernel_max && wg > 1) wg /= 2;
     local_size_ = std::max<std::size_t>(wg, 1);
@@ -162,6 +164,10 @@ DirectEngine::DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face
     }
     luminaires_buf_ = cl::Buffer(ctx, CL_MEM_READ_ONLY, luminaire_capacity_ * sizeof(lg_luminaire));
     direct_buf_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, slot_count_ * sizeof(float));
+    bound_buf_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, slot_count_ * sizeof(float));
+    face_max_buf_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, LG_FACE_COUNT * sizeof(float));
+    refine_list_buf_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, slot_count_ * sizeof(cl_int));
+    refine_count_buf_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_int));
     partial_buf_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, group_count_ * LG_FLUX_CHANNELS * sizeof(float));
     channel_buf_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, LG_FLUX_CHANNELS * sizeof(float));
 
@@ -170,10 +176,24 @@ DirectEngine::DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face
     set_lid_args(far_kernel_, 3);
     far_kernel_.setArg(8, static_cast<cl_int>(slot_count_));
     far_kernel_.setArg(9, direct_buf_);
-    near_kernel_.setArg(0, faces_buf_);
-    near_kernel_.setArg(1, luminaires_buf_);
-    set_lid_args(near_kernel_, 3);
-    near_kernel_.setArg(10, direct_buf_);
+    far_kernel_.setArg(10, bound_buf_);
+    face_max_kernel_.setArg(0, faces_buf_);
+    face_max_kernel_.setArg(1, direct_buf_);
+    face_max_kernel_.setArg(2, face_max_buf_);
+    select_kernel_.setArg(0, faces_buf_);
+    select_kernel_.setArg(1, direct_buf_);
+    select_kernel_.setArg(2, bound_buf_);
+    select_kernel_.setArg(3, face_max_buf_);
+    select_kernel_.setArg(4, static_cast<cl_int>(slot_count_));
+    select_kernel_.setArg(5, refine_list_buf_);
+    select_kernel_.setArg(6, refine_count_buf_);
+    refine_kernel_.setArg(0, faces_buf_);
+    refine_kernel_.setArg(1, luminaires_buf_);
+    set_lid_args(refine_kernel_, 3);
+    refine_kernel_.setArg(8, refine_list_buf_);
+    refine_kernel_.setArg(9, refine_count_buf_);
+    refine_kernel_.setArg(10, face_max_buf_);
+    refine_kernel_.setArg(11, direct_buf_);
     flux_kernel_.setArg(0, faces_buf_);
     flux_kernel_.setArg(1, direct_buf_);
     flux_kernel_.setArg(2, static_cast<cl_int>(slot_count_));
@@ -212,44 +232,6 @@ void DirectEngine::set_luminaires(const std::vector<LuminaireInstance>& luminair
     luminaires_.push_back(make_device_luminaire(l));
   }
   luminaires_dirty_ = true;
-  update_near_texels();
-}
-
-// Lists every texel for which some luminaire is in the near field (is_near_field, r to the
-// cell centre). The host test is looser than the kernel's by 1 % in distance, so the list is a
-// superset: a listed texel that is in fact far gets the same centre value from the full rule.
-void DirectEngine::update_near_texels() {
-  near_texels_.clear();
-  for (const lg_luminaire& l : luminaires_) {
-    const double lx = l.position.s[0], ly = l.position.s[1], lz = l.position.s[2];
-    for (const lg_face& f : faces_) {
-      const double s = std::max(f.du, f.dv);
-      const double reach2 = near_field_reach2(s) * 1.02;
-      const double ox = lx - f.origin.s[0], oy = ly - f.origin.s[1], oz = lz - f.origin.s[2];
-      const double h = ox * f.normal.s[0] + oy * f.normal.s[1] + oz * f.normal.s[2];
-      if (h <= 0.0 || h * h >= reach2) continue;
-      const double a = ox * f.u_axis.s[0] + oy * f.u_axis.s[1] + oz * f.u_axis.s[2];
-      const double b = ox * f.v_axis.s[0] + oy * f.v_axis.s[1] + oz * f.v_axis.s[2];
-      const double span = std::sqrt(reach2 - h * h);
-      const int iu0 = std::max(0, static_cast<int>(std::floor((a - span) / f.du)) - 1);
-      const int iu1 = std::min(f.nu - 1, static_cast<int>(std::floor((a + span) / f.du)) + 1);
-      const int iv0 = std::max(0, static_cast<int>(std::floor((b - span) / f.dv)) - 1);
-      const int iv1 = std::min(f.nv - 1, static_cast<int>(std::floor((b + span) / f.dv)) + 1);
-      for (int iv = iv0; iv <= iv1; ++iv) {
-        const double dv = (iv + 0.5) * f.dv - b;
-        for (int iu = iu0; iu <= iu1; ++iu) {
-          const double du = (iu + 0.5) * f.du - a;
-          if (du * du + dv * dv + h * h > reach2) continue;
-          const auto t = static_cast<std::size_t>(f.first_texel + iv * f.nu + iu);
-          if (!near_mark_[t]) {
-            near_mark_[t] = 1;
-            near_texels_.push_back(static_cast<cl_int>(t));
-          }
-        }
-      }
-    }
-  }
-  for (cl_int t : near_texels_) near_mark_[static_cast<std::size_t>(t)] = 0;
 }
 
 void DirectEngine::set_sensors(const std::vector<Sensor>& sensors) {
@@ -278,34 +260,49 @@ void DirectEngine::set_sensors(const std::vector<Sensor>& sensors) {
 void DirectEngine::run(DirectRun& out, bool read_texels) {
   cl::CommandQueue& q = runtime_->queue();
   try {
-    cl::Event upload, upload_near, far, near, flux, reduce, sensors, read_flux, read_texels_ev, read_sensors;
+    cl::Event upload, reset, far, face_max, select, read_count, refine, flux, reduce, sensors, read_flux, read_texels_ev,
+        read_sensors;
     const auto n_lum = static_cast<cl_int>(luminaires_.size());
-    const auto n_near = static_cast<cl_int>(near_texels_.size());
     if (luminaires_dirty_) {
       if (!luminaires_.empty()) {
         q.enqueueWriteBuffer(luminaires_buf_, CL_FALSE, 0, luminaires_.size() * sizeof(lg_luminaire), luminaires_.data(),
                              nullptr, &upload);
       }
-      if (n_near > 0) {
-        if (near_texels_.size() > near_capacity_) {
-          near_capacity_ = std::max(near_texels_.size(), 2 * near_capacity_);
-          near_buf_ = cl::Buffer(runtime_->context(), CL_MEM_READ_ONLY, near_capacity_ * sizeof(cl_int));
-        }
-        q.enqueueWriteBuffer(near_buf_, CL_FALSE, 0, near_texels_.size() * sizeof(cl_int), near_texels_.data(), nullptr,
-                             &upload_near);
-      }
       luminaires_dirty_ = false;
     }
+    const cl_int zero = 0;
+    q.enqueueWriteBuffer(refine_count_buf_, CL_FALSE, 0, sizeof(cl_int), &zero, nullptr, &reset);
     far_kernel_.setArg(2, n_lum);
     q.enqueueNDRangeKernel(far_kernel_, cl::NullRange, cl::NDRange(round_up(far_items_, far_local_)),
                            cl::NDRange(far_local_), nullptr, &far);
-    if (n_near > 0) {
-      near_kernel_.setArg(2, n_lum);
-      near_kernel_.setArg(8, near_buf_);
-      near_kernel_.setArg(9, n_near);
-      const std::size_t near_local = std::min<std::size_t>(local_size_, 64);
-      q.enqueueNDRangeKernel(near_kernel_, cl::NullRange, cl::NDRange(round_up(near_texels_.size(), near_local)),
-                             cl::NDRange(near_local), nullptr, &near);
+    q.enqueueNDRangeKernel(face_max_kernel_, cl::NullRange, cl::NDRange(LG_FACE_COUNT), cl::NullRange, nullptr, &face_max);
+    q.enqueueNDRangeKernel(select_kernel_, cl::NullRange, cl::NDRange(round_up(slot_count_, local_size_)),
+                           cl::NDRange(local_size_), nullptr, &select);
+    // The refine launch needs the list's length: one 4-byte read (the only wait inside an update).
+    cl_int refine_count = 0;
+    q.enqueueReadBuffer(refine_count_buf_, CL_TRUE, 0, sizeof(cl_int), &refine_count, nullptr, &read_count);
+    refined_count_ = static_cast<std::size_t>(std::max<cl_int>(refine_count, 0));
+    if (std::getenv("LG_DEBUG_REFINE")) {
+      std::vector<cl_int> list(refined_count_);
+      std::vector<float> bound(slot_count_), val(slot_count_);
+      if (refined_count_) q.enqueueReadBuffer(refine_list_buf_, CL_TRUE, 0, refined_count_ * sizeof(cl_int), list.data());
+      q.enqueueReadBuffer(bound_buf_, CL_TRUE, 0, slot_count_ * sizeof(float), bound.data());
+      q.enqueueReadBuffer(direct_buf_, CL_TRUE, 0, slot_count_ * sizeof(float), val.data());
+      std::fprintf(stderr, "refine: %zu texels\n", refined_count_);
+      std::sort(list.begin(), list.end());
+      for (std::size_t i = 0; i < list.size(); i += std::max<std::size_t>(1, list.size() / 40)) {
+        const int t = list[i];
+        int f = 0;
+        for (int k = 1; k < LG_FACE_COUNT; ++k) f += t >= faces_[k].first_texel ? 1 : 0;
+        const int li = t - faces_[f].first_texel;
+        std::fprintf(stderr, "  face %d iu %d iv %d value %g bound %g\n", f, li % faces_[f].nu, li / faces_[f].nu, val[t], bound[t]);
+      }
+    }
+    if (refined_count_ > 0) {
+      refine_kernel_.setArg(2, n_lum);
+      const std::size_t refine_local = std::min<std::size_t>(local_size_, 16);
+      q.enqueueNDRangeKernel(refine_kernel_, cl::NullRange, cl::NDRange(round_up(refined_count_, refine_local)),
+                             cl::NDRange(refine_local), nullptr, &refine);
     }
     q.enqueueNDRangeKernel(flux_kernel_, cl::NullRange, cl::NDRange(group_count_ * flux_local_), cl::NDRange(flux_local_),
                            nullptr, &flux);
@@ -336,12 +333,15 @@ void DirectEngine::run(DirectRun& out, bool read_texels) {
         dst = std::copy(begin, begin + static_cast<std::ptrdiff_t>(f.nu) * f.nv, dst);
       }
     }
-    out.upload_ms = (upload() ? event_ms(upload) : 0.0) + (upload_near() ? event_ms(upload_near) : 0.0);
-    out.kernel_ms = event_ms(far) + (near() ? event_ms(near) : 0.0);
+    out.upload_ms = (upload() ? event_ms(upload) : 0.0) + event_ms(reset);
+    if (std::getenv("LG_DEBUG_REFINE"))
+      std::fprintf(stderr, "far %.3f max %.3f select %.3f refine %.3f\n", event_ms(far), event_ms(face_max), event_ms(select),
+                   refine() ? event_ms(refine) : 0.0);
+    out.kernel_ms = event_ms(far) + event_ms(face_max) + event_ms(select) + (refine() ? event_ms(refine) : 0.0);
     out.reduction_ms = event_ms(flux) + event_ms(reduce);
     out.sensors_ms = sensors() ? event_ms(sensors) : 0.0;
     out.readback_ms = event_ms(read_flux) + (read_texels ? event_ms(read_texels_ev) : 0.0) +
-                      (sensors_.empty() ? 0.0 : event_ms(read_sensors));
+                      (sensors_.empty() ? 0.0 : event_ms(read_sensors)) + event_ms(read_count);
   } catch (const cl::Error& e) {
     rethrow_cl_error(e, runtime_->display_name(), "running the direct stage");
   }

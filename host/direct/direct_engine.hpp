@@ -62,8 +62,9 @@ class DirectEngine {
   std::size_t work_group_size() const { return local_size_; }
   bool luminaires_in_constant_memory() const { return luminaires_constant_; }
   bool lid_in_image() const { return lid_image_; }
-  /// Texels that the near-field kernel recomputes for the current luminaires.
-  const std::vector<cl_int>& near_texels() const { return near_texels_; }
+  /// Texels that the last run recomputed with sub-cells (near a source, or where the
+  /// intensity varies too much across the cell).
+  std::size_t refined_texel_count() const { return refined_count_; }
 
  private:
   ClRuntime* runtime_;
@@ -83,19 +84,16 @@ class DirectEngine {
   bool luminaires_constant_ = true;
   bool luminaires_dirty_ = true;
   bool lid_image_ = true;
-  std::vector<cl_int> near_texels_;
-  std::vector<unsigned char> near_mark_;
-  std::size_t near_capacity_ = 0;
+  std::size_t refined_count_ = 0;
   std::vector<lg_luminaire> luminaires_;
   std::vector<lg_sensor> sensors_;
   BuildReport build_report_;
   cl::Program program_;
-  cl::Kernel far_kernel_, near_kernel_, flux_kernel_, reduce_kernel_, sensor_kernel_;
-  cl::Buffer faces_buf_, lids_buf_, angles_buf_, luts_buf_, luminaires_buf_, direct_buf_, partial_buf_,
-      channel_buf_, sensors_buf_, sensor_lux_buf_, near_buf_, atlas_buf_;
+  cl::Kernel far_kernel_, face_max_kernel_, select_kernel_, refine_kernel_, flux_kernel_, reduce_kernel_, sensor_kernel_;
+  cl::Buffer faces_buf_, lids_buf_, angles_buf_, luts_buf_, luminaires_buf_, direct_buf_, bound_buf_, face_max_buf_,
+      refine_list_buf_, refine_count_buf_, partial_buf_, channel_buf_, sensors_buf_, sensor_lux_buf_, atlas_buf_;
   cl::Image2D atlas_image_;
 
-  void update_near_texels();
   void set_lid_args(cl::Kernel& k, int first);
 };
 

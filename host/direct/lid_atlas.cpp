@@ -50,6 +50,117 @@ void add_axis(const std::vector<double>& angles_deg, double range_deg, LidAtlas&
   lut_scale = scale;
 }
 
+// The curvature tables of one distribution (kernels/luxgrid_types.h, LG_CURV_*), appended to
+// the angle buffer. Slopes are per degree of the angle; outside the measured gamma range the
+// intensity is 0 (slope 0), and the step at each end of that range is kept apart (jump_lo/hi).
+void add_curvature_tables(const Photometry& p, LidAtlas& atlas, lg_lid& L) {
+  const std::size_t nc = p.c_deg.size(), ng = p.gamma_deg.size();
+  const auto& g = p.gamma_deg;
+  const auto& c = p.c_deg;
+  constexpr double k_deg = 3.14159265358979323846 / 180.0;
+  std::size_t lit_lo = 0, lit_hi = ng - 1;
+  for (std::size_t j = 0; j < ng; ++j) {
+    if (g[j] == p.measured_gamma_deg[0]) lit_lo = j;
+    if (g[j] == p.measured_gamma_deg[1]) lit_hi = j;
+  }
+  const auto I = [&](std::size_t ic, std::size_t ig) {
+    return ig < lit_lo || ig > lit_hi ? 0.0 : p.candela[ic * ng + ig];
+  };
+  // Slope of gamma interval j (nodes j, j+1) in plane ic; 0 across a range end (the step).
+  const auto slope_g = [&](std::size_t ic, std::size_t j) {
+    if (j < lit_lo || j + 1 > lit_hi) return 0.0;
+    return (I(ic, j + 1) - I(ic, j)) / (g[j + 1] - g[j]);
+  };
+  L.curv = static_cast<cl_int>(atlas.angles.size());
+  atlas.angles.resize(atlas.angles.size() + static_cast<std::size_t>(LG_CURV_SIZE(nc, ng)), 0.0f);
+  float* t = atlas.angles.data() + L.curv;
+  double g_step = 180.0, c_step = 360.0;
+  for (std::size_t j = 0; j + 1 < ng; ++j) g_step = std::min(g_step, g[j + 1] - g[j]);
+  for (std::size_t i = 0; i + 1 < nc; ++i) c_step = std::min(c_step, c[i + 1] - c[i]);
+  t[LG_CURV_MIN_STEP] = static_cast<float>(g_step);
+  t[LG_CURV_MIN_STEP + 1] = static_cast<float>(c_step);
+
+  std::vector<double> kink_bin(LG_CURV_G_BINS, 0.0), slope_bin(LG_CURV_G_BINS, 0.0);
+  const auto bin_g = [](double a) { return std::clamp(static_cast<int>(a * LG_CURV_G_PER_DEG), 0, LG_CURV_G_BINS - 1); };
+  for (std::size_t j = 0; j < ng; ++j) {
+    double k = 0.0;
+    for (std::size_t ic = 0; ic + 1 < nc; ++ic) {
+      // At a pole the line through it continues on the opposite plane: a cone, whose kink is
+      // at most twice the slope beside the pole.
+      const double left = j == 0 ? -slope_g(ic, 0) : slope_g(ic, j - 1);
+      const double right = j + 1 == ng ? -slope_g(ic, ng - 2) : slope_g(ic, j);
+      k = std::max(k, std::fabs(right - left));
+    }
+    kink_bin[static_cast<std::size_t>(bin_g(g[j]))] += k;
+    t[LG_CURV_NODES + j] = static_cast<float>(k);
+  }
+  for (std::size_t j = 0; j + 1 < ng; ++j) {
+    double s = 0.0;
+    for (std::size_t ic = 0; ic + 1 < nc; ++ic) s = std::max(s, std::fabs(slope_g(ic, j)));
+    for (int b = bin_g(g[j]); b <= bin_g(g[j + 1]); ++b) {
+      auto& slot = slope_bin[static_cast<std::size_t>(b)];
+      slot = std::max(slot, s);
+    }
+  }
+  double sum = 0.0;
+  for (int b = 0; b < LG_CURV_G_BINS; ++b) {
+    t[LG_CURV_KINK_G + b] = static_cast<float>(sum);
+    sum += kink_bin[static_cast<std::size_t>(b)];
+    t[LG_CURV_SLOPE_G + b] = static_cast<float>(slope_bin[static_cast<std::size_t>(b)]);
+  }
+  t[LG_CURV_KINK_G + LG_CURV_G_BINS] = static_cast<float>(sum);
+
+  // C kinks at C node ic (360 is C = 0 again) and gamma node j, per degree of arc. Between
+  // gamma nodes the slope change is linear in gamma, so over the interval [g_j, g_j+1] it is at
+  // most the larger end, and sin(gamma) at least the smaller end (sin is concave); an interval
+  // at a pole where the change vanishes grows linearly from it, so its ratio is the other end's.
+  const auto slope_c = [&](std::size_t ic, std::size_t j) { return (I(ic + 1, j) - I(ic, j)) / (c[ic + 1] - c[ic]); };
+  const auto kink_c = [&](std::size_t ic, std::size_t j) {
+    const std::size_t left = ic == 0 ? nc - 2 : ic - 1;
+    return std::fabs(slope_c(ic % (nc - 1), j) - slope_c(left, j));
+  };
+  const double min_sin = std::sin(0.25 * k_deg);
+  const auto interval_kink_c = [&](std::size_t ic, std::size_t j) {  // interval j..j+1
+    const double k0 = kink_c(ic, j), k1 = kink_c(ic, j + 1);
+    const double s0 = std::sin(g[j] * k_deg), s1 = std::sin(g[j + 1] * k_deg);
+    if (s0 < min_sin && k0 < 1e-12 * (1.0 + k1)) return k1 / std::max(s1, min_sin);
+    if (s1 < min_sin && k1 < 1e-12 * (1.0 + k0)) return k0 / std::max(s0, min_sin);
+    return std::max(k0, k1) / std::max(std::min(s0, s1), min_sin);
+  };
+  for (int band = 0; band < LG_CURV_BANDS; ++band) {
+    const double g_from = band + 1 == LG_CURV_BANDS ? -1.0 : 10.0 * band - 10.0;
+    const double g_to = band + 1 == LG_CURV_BANDS ? 181.0 : 10.0 * band + 20.0;
+    std::vector<double> kc(LG_CURV_C_BINS, 0.0);
+    float* node_k = t + LG_CURV_NODES + ng + static_cast<std::size_t>(band) * nc;
+    if (nc > 2) {
+      for (std::size_t ic = 0; ic + 1 < nc; ++ic) {
+        double k = 0.0;
+        for (std::size_t j = 0; j + 1 < ng; ++j) {
+          if (g[j + 1] < g_from || g[j] > g_to) continue;
+          k = std::max(k, interval_kink_c(ic, j));
+        }
+        kc[static_cast<std::size_t>(std::clamp(static_cast<int>(c[ic]), 0, LG_CURV_C_BINS - 1))] += k;
+        node_k[ic] = static_cast<float>(k);
+      }
+      node_k[nc - 1] = node_k[0];
+    }
+    float* pc = t + LG_CURV_KINK_C + band * (LG_CURV_C_BINS + 1);
+    double acc = 0.0;
+    for (int b = 0; b < LG_CURV_C_BINS; ++b) {
+      pc[b] = static_cast<float>(acc);
+      acc += kc[static_cast<std::size_t>(b)];
+    }
+    pc[LG_CURV_C_BINS] = static_cast<float>(acc);
+  }
+  double j_lo = 0.0, j_hi = 0.0;
+  for (std::size_t ic = 0; ic + 1 < nc; ++ic) {
+    if (g[lit_lo] > 0.0) j_lo = std::max(j_lo, std::fabs(I(ic, lit_lo)));
+    if (g[lit_hi] < 180.0) j_hi = std::max(j_hi, std::fabs(I(ic, lit_hi)));
+  }
+  L.jump_lo = static_cast<float>(j_lo);
+  L.jump_hi = static_cast<float>(j_hi);
+}
+
 }  // namespace
 
 LidAtlas build_lid_atlas(const std::vector<const Photometry*>& distributions, int max_width, int max_height) {
@@ -83,6 +194,7 @@ LidAtlas build_lid_atlas(const std::vector<const Photometry*>& distributions, in
     // so that the kernel's float gamma, which can round a hair past 180, is never cut.
     L.g_lit_lo = p->measured_gamma_deg[0] > 0.0 ? static_cast<float>(p->measured_gamma_deg[0]) : -1.0f;
     L.g_lit_hi = p->measured_gamma_deg[1] < 180.0 ? static_cast<float>(p->measured_gamma_deg[1]) : 181.0f;
+    add_curvature_tables(*p, atlas, L);
     atlas.lids.push_back(L);
     shelf_x += nc;
     shelf_h = std::max(shelf_h, ng);
