@@ -131,33 +131,205 @@ LG_INLINE float lg_curvature_bound(lg_lid L, __global const float* angles, float
   return eg + ec + map * (qu * qu + qv * qv) + step;
 }
 
-/* Far-field mean illuminance of a cell (without the luminaire's candela scale). *screen gets
- * lg_curvature_bound's bound for the cell and *split its worst case per axis, both times the
- * geometric factor (lux per candela scale). */
+/* E[(Y - z)+] for Y = a X1 + b X2 with X1, X2 uniform on [-1/2, 1/2] (a trapezoidal density)
+ * and z >= 0: the mean over a cell of a unit kink at distance z from the centre value, where
+ * the angle varies linearly by a along one side and b along the other. */
+LG_INLINE float lg_phi(float z, float a, float b) {
+  const float hi = fmax(a, b), lo = fmin(a, b);
+  const float c1 = 0.5f * (hi - lo), c2 = 0.5f * (hi + lo);
+  if (!(hi > 0.0f) || z >= c2) return 0.0f;
+  if (z > c1) {
+    const float m = c2 - z;
+    return m * m * m / (6.0f * hi * lo);
+  }
+  return 0.5f * (c1 - z) - (c1 * c1 - z * z) / (2.0f * hi) + lo * lo / (6.0f * hi);
+}
+
+/* P(Y > z) for the same Y and z >= 0: the part of a cell beyond a step at distance z. */
+LG_INLINE float lg_survival(float z, float a, float b) {
+  const float hi = fmax(a, b), lo = fmin(a, b);
+  const float c1 = 0.5f * (hi - lo), c2 = 0.5f * (hi + lo);
+  if (!(hi > 0.0f) || z >= c2) return 0.0f;
+  if (z > c1) {
+    const float m = c2 - z;
+    return m * m / (2.0f * hi * lo);
+  }
+  return 0.5f - z / hi;
+}
+
+/* lg_phi and lg_survival for a signed distance (a node on the near side of the centre). */
+LG_INLINE float lg_phi_signed(float z, float a, float b) { return z >= 0.0f ? lg_phi(z, a, b) : lg_phi(-z, a, b) - z; }
+LG_INLINE float lg_survival_signed(float z, float a, float b) {
+  return z >= 0.0f ? lg_survival(z, a, b) : 1.0f - lg_survival(-z, a, b);
+}
+
+/* Mixed second derivative of gamma and C (radians per square metre) along the unit axes eu, ev
+ * (orthogonal, luminaire frame) at the local offset ld. */
+LG_INLINE void lg_angle_mixed(float3 ld, float3 w, float r, float sin_g, float3 eu, float3 ev, float* guv, float* cuv) {
+  const float du = dot(ld, eu), dv = dot(ld, ev);
+  const float inv_r3 = 1.0f / (r * r * r);
+  const float fu = -eu.z / r + ld.z * du * inv_r3, fv = -ev.z / r + ld.z * dv * inv_r3;
+  const float fuv = (eu.z * dv + ev.z * du - 3.0f * ld.z * du * dv / (r * r)) * inv_r3;
+  *guv = -fuv / sin_g + fu * fv * w.z / (sin_g * sin_g * sin_g);
+  const float rho2 = ld.x * ld.x + ld.y * ld.y;
+  const float cru = ld.x * eu.y - ld.y * eu.x;
+  *cuv = (ev.x * eu.y - ev.y * eu.x) / rho2 - 2.0f * cru * (ld.x * ev.x + ld.y * ev.y) / (rho2 * rho2);
+}
+
+/* First and second derivative of gamma and C (radians per metre) along the unit axis e (luminaire
+ * frame) at the local offset ld (distance r, unit direction w). */
+LG_INLINE void lg_angle_derivatives(float3 ld, float3 w, float r, float sin_g, float3 e, float* g1, float* g2, float* c1,
+                                    float* c2) {
+  const float de = dot(ld, e);
+  const float inv_r3 = 1.0f / (r * r * r);
+  /* cos(gamma) = -z / r along the line ld + t e. */
+  const float f1 = -e.z / r + ld.z * de * inv_r3;
+  const float f2 = (2.0f * e.z * de + ld.z - 3.0f * ld.z * de * de / (r * r)) * inv_r3;
+  *g1 = (e.z - w.z * dot(w, e)) / (r * sin_g);
+  *g2 = -f2 / sin_g + f1 * f1 * w.z / (sin_g * sin_g * sin_g); /* cos(gamma) = -w.z */
+  const float rho2 = ld.x * ld.x + ld.y * ld.y;
+  const float cr = ld.x * e.y - ld.y * e.x;
+  *c1 = cr / rho2;
+  *c2 = -2.0f * cr * (ld.x * e.x + ld.y * e.y) / (rho2 * rho2);
+}
+
+/* Far-field mean illuminance of a cell (without the luminaire's candela scale), from the
+ * table's own structure (docs/direct.md, "The intensity's variation across a cell"): the centre
+ * value, plus the mean shift of gamma and C over the cell times the slopes, the table's twist
+ * times the covariance of C and gamma, each kink of the two nodes around the centre in gamma
+ * and in C at its place (lg_phi), and the covariance of I with the geometric factor; all with
+ * the map from the cell to (C, gamma) taken to second order. That holds where the cell's span
+ * of angles holds no other node, no pole and no step. There *screen gets the bound of what is
+ * left (the map's higher orders against the kinks and slopes) and *modelled is true; elsewhere
+ * the uncorrected centre value and the worst-case bound of lg_curvature_bound (lg_direct_far
+ * then lists the texel for lg_direct_refine whatever that bound says, as lg_direct_far8 does). Both bounds, and *split (the
+ * worst case per axis for sub-cells), are times the geometric factor: lux per candela scale. */
 LG_INLINE float lg_far_illuminance(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, LG_LID_TABLE_PARAM,
                                    __global const float* angles, __global const int* luts, float3 centre, float3 u,
-                                   float3 v, float3 n, float du, float dv, float* screen, float4* split) {
+                                   float3 v, float3 n, float du, float dv, float* screen, float4* split, bool* modelled) {
   const float3 d = centre - lum->position.xyz;
   const float h = fmax(-dot(d, n), 0.0f); /* 0 when the source is behind the face */
   const float r2 = dot(d, d);
   const float inv_r = rsqrt(r2);
+  const float r = r2 * inv_r;
   const float mean = lg_cell_mean_factor(dot(d, u), dot(d, v), r2, du, dv);
-  const float3 ldir = lg_to_local(lum, centre);
+  const float geometric = h * inv_r * inv_r * inv_r;
+  const float3 ld = lg_to_local(lum, centre);
   float c, gamma;
-  lg_photometric_angles(ldir, &c, &gamma);
+  lg_photometric_angles(ld, &c, &gamma);
   int ic, ig;
   float tc, tg;
   lg_locate(angles + L.c_angles, L.n_c, luts + L.c_lut, L.c_lut_size, L.c_lut_scale, L.c_inv_step, c, &ic, &tc);
   lg_locate(angles + L.g_angles, L.n_gamma, luts + L.g_lut, L.g_lut_size, L.g_lut_scale, L.g_inv_step, gamma, &ig, &tg);
-  const float geometric = h * inv_r * inv_r * inv_r * mean;
+  /* A direction exactly at the end of the measured range belongs to the last lit interval. */
+  if (gamma == L.g_lit_hi && ig > 0 && tg <= 0.0f) ig -= 1, tg = 1.0f;
+  const float wc = lg_interval_width(angles + L.c_angles, ic, L.c_inv_step);
+  const float wg = lg_interval_width(angles + L.g_angles, ig, L.g_inv_step);
+  const int x = L.atlas_x + ic, y = L.atlas_y + ig;
+  const float4 t00 = LG_LID_FETCH(x, y), t10 = LG_LID_FETCH(x + 1, y);
+  const float4 t01 = LG_LID_FETCH(x, y + 1), t11 = LG_LID_FETCH(x + 1, y + 1);
+  const float low = t00.x + (t10.x - t00.x) * tc, high = t01.x + (t11.x - t01.x) * tc;
+  const bool lit = !(gamma < L.g_lit_lo || gamma > L.g_lit_hi);
+  const float centre_i = lit ? low + (high - low) * tg : 0.0f;
   const float3 eu = (float3)(dot(lum->to_local0.xyz, u), dot(lum->to_local1.xyz, u), dot(lum->to_local2.xyz, u));
   const float3 ev = (float3)(dot(lum->to_local0.xyz, v), dot(lum->to_local1.xyz, v), dot(lum->to_local2.xyz, v));
-  *screen = fabs(geometric) *
-            lg_curvature_bound(L, angles, ldir * inv_r, eu, ev, du * inv_r, dv * inv_r, c, gamma, ic, tc,
-                               lg_interval_width(angles + L.c_angles, ic, L.c_inv_step), ig, tg,
-                               lg_interval_width(angles + L.g_angles, ig, L.g_inv_step), split);
-  *split *= fabs(geometric);
-  return lg_intensity_at(L, LG_LID_TABLE_ARGS, angles, luts, c, gamma) * geometric;
+  const float3 w = ld * inv_r;
+  const float qu = du * inv_r, qv = dv * inv_r;
+  const float worst = lg_curvature_bound(L, angles, w, eu, ev, qu, qv, c, gamma, ic, tc, wc, ig, tg, wg, split);
+  const float gm = fabs(geometric * mean);
+  *split *= gm;
+
+  __global const float* t = angles + L.curv;
+  const float sin_raw = sqrt(w.x * w.x + w.y * w.y);
+  const float sin_g = fmax(sin_raw, 1e-6f);
+  float gu1, gu2, cu1, cu2, gv1, gv2, cv1, cv2, guv, cuv;
+  lg_angle_derivatives(ld, w, r, sin_g, eu, &gu1, &gu2, &cu1, &cu2);
+  lg_angle_derivatives(ld, w, r, sin_g, ev, &gv1, &gv2, &cv1, &cv2);
+  lg_angle_mixed(ld, w, r, sin_g, eu, ev, &guv, &cuv);
+  const float Gu = gu1 * du * LG_RAD_TO_DEG, Gv = gv1 * dv * LG_RAD_TO_DEG; /* degrees across the cell */
+  const float Cu = cu1 * du * LG_RAD_TO_DEG, Cv = cv1 * dv * LG_RAD_TO_DEG;
+  const float aGu = fabs(Gu), aGv = fabs(Gv), aCu = fabs(Cu), aCv = fabs(Cv);
+  const float span_g = aGu + aGv, span_c = aCu + aCv;
+  const float lo = gamma - 0.5f * span_g, hi = gamma + 0.5f * span_g;
+  /* The map's departure from linear over the cell (degrees), from its second derivatives. */
+  /* The map's second-order part minus its mean over the cell, at most (degrees). */
+  const float eps_g = LG_RAD_TO_DEG * ((fabs(gu2) * du * du + fabs(gv2) * dv * dv) / 12.0f + 0.25f * fabs(guv) * du * dv);
+  const float eps_c = LG_RAD_TO_DEG * ((fabs(cu2) * du * du + fabs(cv2) * dv * dv) / 12.0f + 0.25f * fabs(cuv) * du * dv);
+  const float node0 = gamma - tg * wg, node1 = node0 + wg; /* the gamma nodes around the centre */
+  /* A step (an end of the measured range with light at it) is modelled when it is one of them. */
+  const float tie = 1e-4f * wg;
+  const bool hi_at1 = L.jump_hi > 0.0f && fabs(node1 - L.g_lit_hi) < tie, hi_at0 = L.jump_hi > 0.0f && fabs(node0 - L.g_lit_hi) < tie;
+  const bool lo_at0 = L.jump_lo > 0.0f && fabs(node0 - L.g_lit_lo) < tie, lo_at1 = L.jump_lo > 0.0f && fabs(node1 - L.g_lit_lo) < tie;
+  const bool valid = sin_raw > 1e-6f && lo > 0.0f && hi < 180.0f && 0.5f * span_g + eps_g < t[LG_CURV_MIN_STEP] &&
+                     (L.n_c <= 2 || 0.5f * span_c + eps_c < t[LG_CURV_MIN_STEP + 1]) &&
+                     (lit || (gamma > L.g_lit_hi && hi_at0) || (gamma < L.g_lit_lo && lo_at1));
+  /* A cell wholly outside the measured range is dark, exactly. */
+  if (!lit && (hi < L.g_lit_lo || lo > L.g_lit_hi)) {
+    *screen = 0.0f;
+    *modelled = true;
+    return 0.0f;
+  }
+  *modelled = valid;
+  if (!valid) {
+    *screen = gm * worst;
+    return centre_i * geometric * mean;
+  }
+  const float slope_g = (high - low) / wg;
+  const float slope_c = ((t10.x - t00.x) * (1.0f - tg) + (t11.x - t01.x) * tg) / wc;
+  const float twist = ((t11.x - t01.x) - (t10.x - t00.x)) / (wc * wg);
+  const float kg0 = t00.y + (t10.y - t00.y) * tc, kg1 = t01.y + (t11.y - t01.y) * tc;
+  const float kc0 = t00.z + (t01.z - t00.z) * tg, kc1 = t10.z + (t11.z - t10.z) * tg;
+  const float z0 = tg * wg, z1 = (1.0f - tg) * wg;
+  /* The mean shift of the angles over the cell (their second-order part) moves every node. */
+  const float shift_g = LG_RAD_TO_DEG * (du * du * gu2 + dv * dv * gv2) / 24.0f;
+  const float shift_c = LG_RAD_TO_DEG * (du * du * cu2 + dv * dv * cv2) / 24.0f;
+  const float pg0 = lg_phi_signed(z0 + shift_g, aGu, aGv), pg1 = lg_phi_signed(z1 - shift_g, aGu, aGv);
+  const float pc0 = lg_phi_signed(tc * wc + shift_c, aCu, aCv), pc1 = lg_phi_signed((1.0f - tc) * wc - shift_c, aCu, aCv);
+  float mean_i, step = 0.0f, step_z = 0.0f;
+  /* The part of the cell beyond the step, or, with the centre outside the range, inside it. A
+   * range that ends at 90 degrees ends on the plane through the source normal to its axis,
+   * whose trace on the face is a straight line: there the part is exact (local z is linear on
+   * the face), elsewhere it comes from the angle's model. */
+  const bool hi_step = lit ? hi_at1 : hi_at0;
+  const bool planar = fabs((hi_step ? L.g_lit_hi : L.g_lit_lo) - 90.0f) < 1e-4f;
+  const float az = fabs(eu.z) * du, bz = fabs(ev.z) * dv;
+  const float beyond_plane = hi_step ? lg_survival_signed(-ld.z, az, bz) : lg_survival_signed(ld.z, az, bz);
+  float part;
+  if (lit) {
+    mean_i = centre_i + slope_g * shift_g + slope_c * shift_c + twist * (Gu * Cu + Gv * Cv) / 12.0f + kg0 * pg0 + kg1 * pg1 +
+             kc0 * pc0 + kc1 * pc1;
+    /* The kink at a range end carries the table on as a constant; the step takes it away. */
+    if (hi_at1) step = high, step_z = z1 - shift_g;
+    if (lo_at0) step = low, step_z = z0 + shift_g;
+    part = planar ? beyond_plane : lg_survival_signed(step_z, aGu, aGv);
+    mean_i -= step * part;
+  } else {
+    /* Centre just outside the range: only the lit sliver counts, the last lit interval's line
+     * (its slope is minus the kink at the end node). */
+    step = hi_at0 ? low : high;
+    step_z = hi_at0 ? z0 + shift_g : z1 - shift_g;
+    part = planar ? 1.0f - beyond_plane : lg_survival_signed(step_z, aGu, aGv);
+    mean_i = step * part + (hi_at0 ? kg0 * pg0 : kg1 * pg1);
+  }
+  /* Covariance of I with the geometric factor h / r^3, whose derivative along e is -3 (d.e) / r^2. */
+  const float cov = lit ? -0.25f * ((slope_g * Gu + slope_c * Cu) * dot(d, u) * du +
+                                    (slope_g * Gv + slope_c * Cv) * dot(d, v) * dv) * inv_r * inv_r
+                        : 0.0f;
+  /* What is left: the map's departure from its second-order model moves each kink and step by
+   * up to eps, the kinks and the step correlate with the geometric factor, and the slopes meet
+   * the map's higher orders. */
+  const float q = qu + qv;
+  const float half_g = 0.5f * span_g + eps_g + fabs(shift_g), half_c = 0.5f * span_c + eps_c + fabs(shift_c);
+  const float kinks_g = (z0 < half_g ? fabs(kg0) : 0.0f) + (z1 < half_g ? fabs(kg1) : 0.0f);
+  const float kinks_c = (tc * wc < half_c ? fabs(kc0) : 0.0f) + ((1.0f - tc) * wc < half_c ? fabs(kc1) : 0.0f);
+  const float hi_g = fmax(aGu, aGv);
+  const float step_left = !planar && fabs(step_z) < half_g ? fabs(step) * (hi_g > 0.0f ? fmin(eps_g / hi_g, 1.0f) : 1.0f)
+                                                           : 0.0f;
+  const float left = 0.5f * (kinks_g * eps_g + kinks_c * eps_c) + step_left +
+                     1.5f * q * (fabs(kg0) * pg0 + fabs(kg1) * pg1 + fabs(kc0) * pc0 + fabs(kc1) * pc1 + fabs(step) * part) +
+                     q * (fabs(slope_g) * eps_g + fabs(slope_c) * eps_c);
+  *screen = gm * left;
+  return geometric * (mean * mean_i + cov);
 }
 
 /* Mean illuminance of the cell with corner `corner` over n_u x n_v sub-cells weighted by their
@@ -197,7 +369,8 @@ LG_INLINE int lg_refine_count(float kink, float step, float tol) {
 /* Mean illuminance of one luminaire over the cell (without its candela scale), to within `tol`
  * (same unit) by adaptive quadrature: a part of the cell whose curvature bound exceeds tol is
  * halved along the axes that carry its bound (both when neither dominates) and each half
- * checked again, down to LG_REFINE_DEPTH halvings and at most LG_REFINE_BUDGET parts. The error of the mean is the area-weighted
+ * checked again, down to LG_REFINE_DEPTH halvings and at most LG_REFINE_BUDGET parts (each child
+ * gets an equal share of its parent's). The error of the mean is the area-weighted
  * mean of the parts' errors, so each part only has to meet tol itself. A part in a source's
  * near field takes the near rule: n x n sub-parts by exact solid angle (n from its s / r), more
  * along an axis when its worst-case bound asks for them. Device copy of adaptive_value in
@@ -206,16 +379,17 @@ LG_INLINE float lg_adaptive_illuminance(LG_LUM_SPACE const lg_luminaire* lum, lg
                                         __global const float* angles, __global const int* luts, float3 corner, float3 u,
                                         float3 v, float3 n, float du, float dv, float tol) {
   float4 stack[LG_REFINE_STACK]; /* x0, y0 (offsets from the corner), width, height */
-  int depth[LG_REFINE_STACK];
+  int depth[LG_REFINE_STACK], budget[LG_REFINE_STACK];
   stack[0] = (float4)(0.0f, 0.0f, du, dv);
   depth[0] = 0;
-  int top = 1, evaluations = 0;
+  budget[0] = LG_REFINE_BUDGET;
+  int top = 1;
   float sum = 0.0f; /* value times area */
   while (top > 0) {
     --top;
-    ++evaluations;
     const float4 p = stack[top];
     const int level = depth[top];
+    const int parts = budget[top] - 1; /* what this part may spend on its children */
     const float3 part_corner = corner + p.x * u + p.y * v;
     const float3 centre = part_corner + (0.5f * p.z) * u + (0.5f * p.w) * v;
     const float3 d = centre - lum->position.xyz;
@@ -223,27 +397,38 @@ LG_INLINE float lg_adaptive_illuminance(LG_LUM_SPACE const lg_luminaire* lum, lg
     const float s = fmax(p.z, p.w);
     float screen;
     float4 split;
-    const float value = lg_far_illuminance(lum, L, LG_LID_TABLE_ARGS, angles, luts, centre, u, v, n, p.z, p.w, &screen, &split);
-    if (lg_is_near(s, r2)) {
+    bool modelled;
+    const float value =
+        lg_far_illuminance(lum, L, LG_LID_TABLE_ARGS, angles, luts, centre, u, v, n, p.z, p.w, &screen, &split, &modelled);
+    const bool near = lg_is_near(s, r2);
+    /* A near part is halved along both axes (its children are smaller than the near field). */
+    const float along_u = split.x + split.z, along_v = split.y + split.w;
+    const int cut_u = near || along_u >= 0.3f * along_v ? 2 : 1;
+    const int cut_v = near || along_v >= 0.3f * along_u ? 2 : 1;
+    const bool exhausted = level >= LG_REFINE_DEPTH || parts < cut_u * cut_v;
+    /* Very near a source (s / r >= 4 LG_NEAR_FIELD_RATIO) halving would take many levels to
+     * leave the near field: the part takes the near rule, with more sub-parts where its curvature
+     * asks for them (lg_refine_count, at most LG_MAX_REFINE per axis). */
+    if (near && (s * s >= (16.0f * LG_NEAR_FIELD_RATIO * LG_NEAR_FIELD_RATIO) * r2 || exhausted)) {
       const int n_geo = min((int)ceil(LG_SUBCELLS_PER_RATIO * s * rsqrt(r2)), LG_MAX_SUBCELLS);
-      const int n_u = max(n_geo, lg_refine_count(split.x, split.z, 0.5f * tol));
-      const int n_v = max(n_geo, lg_refine_count(split.y, split.w, 0.5f * tol));
+      const int n_u = max(lg_refine_count(split.x, split.z, 0.5f * tol), n_geo);
+      const int n_v = max(lg_refine_count(split.y, split.w, 0.5f * tol), n_geo);
       sum += lg_subcell_illuminance(lum, L, LG_LID_TABLE_ARGS, angles, luts, part_corner, u, v, n, p.z, p.w, n_u, n_v) *
              (p.z * p.w);
       continue;
     }
-    if (!(screen > tol) || level >= LG_REFINE_DEPTH || evaluations + top >= LG_REFINE_BUDGET) {
+    if (!near && (!(screen > tol) || exhausted)) {
       sum += value * (p.z * p.w);
       continue;
     }
-    const float along_u = split.x + split.z, along_v = split.y + split.w;
-    const int cut_u = along_u >= 0.3f * along_v ? 2 : 1;
-    const int cut_v = along_v >= 0.3f * along_u ? 2 : 1;
+    /* Each child gets an equal share of what is left, so that a budget that runs out leaves
+     * the cell evenly refined. */
     const float w = p.z / (float)cut_u, h = p.w / (float)cut_v;
     for (int j = 0; j < cut_v; ++j) {
       for (int i = 0; i < cut_u; ++i) {
         stack[top] = (float4)(p.x + (float)i * w, p.y + (float)j * h, w, h);
         depth[top] = level + 1;
+        budget[top] = parts / (cut_u * cut_v);
         ++top;
       }
     }
@@ -287,12 +472,13 @@ __kernel void lg_direct_far(__constant const lg_face* faces, LG_LUM_SPACE const 
   for (int k = 0; k < luminaire_count; ++k) {
     float screen;
     float4 split;
+    bool modelled;
     const float value = lg_far_illuminance(&lums[k], lids[lums[k].lid], LG_LID_TABLE_ARGS, angles, luts, centre, u, v,
-                                           F.normal.xyz, F.du, F.dv, &screen, &split);
+                                           F.normal.xyz, F.du, F.dv, &screen, &split, &modelled);
     const float3 d = centre - lums[k].position.xyz;
     const bool near = lg_is_near(s, dot(d, d));
     e += near ? 0.0f : lums[k].position.w * value;
-    err += near ? INFINITY : lums[k].position.w * screen;
+    err += (near || !modelled) ? INFINITY : lums[k].position.w * screen;
   }
   direct_lux[t] = e;
   bound_lux[t] = err;
@@ -307,54 +493,56 @@ LG_INLINE float8 lg_gather8(__global const float* t, int8 index) {
   return vload8(0, out);
 }
 
-LG_INLINE float8 lg_kink_at8(float8 x, float8 delta) {
-  const float8 m = fmax(0.5f * delta - x, 0.0f);
-  return select((float8)(0.0f), m * m / (2.0f * delta), delta > 0.0f);
+LG_INLINE float8 lg_phi8(float8 z, float8 a, float8 b) {
+  const float8 hi = fmax(a, b), lo = fmin(a, b);
+  const float8 c1 = 0.5f * (hi - lo), c2 = 0.5f * (hi + lo);
+  const float8 m = c2 - z;
+  const float8 tail = m * m * m / (6.0f * hi * lo);
+  const float8 body = 0.5f * (c1 - z) - (c1 * c1 - z * z) / (2.0f * hi) + lo * lo / (6.0f * hi);
+  return select(select(body, tail, z > c1), (float8)(0.0f), (hi <= 0.0f) | (z >= c2));
 }
 
-/* The screening bound of lg_curvature_bound (its return value), lane by lane. */
-LG_INLINE float8 lg_curvature_bound8(lg_lid L, __global const float* angles, float8 wx, float8 wy, float8 wz, float3 eu,
-                                     float3 ev, float8 qu, float8 qv, float8 c, float8 gamma, int8 ic, float8 tc,
-                                     float8 wc, int8 ig, float8 tg, float8 wg) {
-  __global const float* t = angles + L.curv;
-  const float8 sin2 = wx * wx + wy * wy;
-  const float8 sin_g = fmax(sqrt(sin2), 1e-6f);
-  const float8 gu = fmin(fabs(eu.z - wz * (wx * eu.x + wy * eu.y + wz * eu.z)) / sin_g, 1.0f) * qu * LG_RAD_TO_DEG;
-  const float8 gv = fmin(fabs(ev.z - wz * (wx * ev.x + wy * ev.y + wz * ev.z)) / sin_g, 1.0f) * qv * LG_RAD_TO_DEG;
-  const float8 span_g = gu + gv;
-  const float8 lo = fmax(gamma - 0.5f * span_g, 0.0f), hi = fmin(gamma + 0.5f * span_g, 180.0f);
-  const float8 kg = lg_gather8(t, LG_CURV_KINK_G + clamp(convert_int8(hi * LG_CURV_G_PER_DEG), 0, LG_CURV_G_BINS - 1) + 1) -
-                    lg_gather8(t, LG_CURV_KINK_G + clamp(convert_int8(lo * LG_CURV_G_PER_DEG), 0, LG_CURV_G_BINS - 1));
-  const float8 kn0 = lg_gather8(t, LG_CURV_NODES + ig), kn1 = lg_gather8(t, LG_CURV_NODES + ig + 1);
-  const float8 eg = select(0.125f * kg * span_g, kn0 * lg_kink_at8(tg * wg, span_g) + kn1 * lg_kink_at8((1.0f - tg) * wg, span_g),
-                           0.5f * span_g < t[LG_CURV_MIN_STEP]);
-  const float8 map = lg_gather8(t, LG_CURV_SLOPE_G + clamp(convert_int8(gamma * LG_CURV_G_PER_DEG), 0, LG_CURV_G_BINS - 1)) *
-                     (LG_RAD_TO_DEG / 12.0f);
-  float8 ec = 0.0f;
-  if (L.n_c > 2) {
-    const float8 au = fmin(fabs(wx * eu.y - wy * eu.x) / sin_g, 1.0f) * qu * LG_RAD_TO_DEG;
-    const float8 av = fmin(fabs(wx * ev.y - wy * ev.x) / sin_g, 1.0f) * qv * LG_RAD_TO_DEG;
-    const float8 span_a = au + av;
-    const float8 span_c = fmin(span_a / sin_g, 360.0f);
-    const int8 band = select(min(convert_int8(gamma * 0.1f), LG_CURV_BANDS - 2), (int8)(LG_CURV_BANDS - 1), 0.5f * span_g > 10.0f);
-    const int8 node = LG_CURV_NODES + L.n_gamma + band * L.n_c + ic;
-    const float8 near_nodes = lg_gather8(t, node) * lg_kink_at8(tc * wc * sin_g, span_a) +
-                              lg_gather8(t, node + 1) * lg_kink_at8((1.0f - tc) * wc * sin_g, span_a);
-    float cl[8], sl[8], out[8];
-    int bl[8];
-    vstore8(c, 0, cl);
-    vstore8(span_c, 0, sl);
-    vstore8(band, 0, bl);
-    for (int j = 0; j < 8; ++j) {
-      out[j] = lg_curv_c_sum(t + LG_CURV_KINK_C + bl[j] * (LG_CURV_C_BINS + 1), cl[j] - 0.5f * sl[j], cl[j] + 0.5f * sl[j]);
-    }
-    ec = select(0.125f * vload8(0, out) * span_a, near_nodes, 0.5f * span_c < t[LG_CURV_MIN_STEP + 1]);
-  }
-  const float8 step_lo = select((float8)(0.0f), L.jump_lo * fmax(0.5f * span_g - fabs(L.g_lit_lo - gamma), 0.0f) / span_g,
-                                (lo < L.g_lit_lo) & (hi > L.g_lit_lo));
-  const float8 step_hi = select((float8)(0.0f), L.jump_hi * fmax(0.5f * span_g - fabs(L.g_lit_hi - gamma), 0.0f) / span_g,
-                                (lo < L.g_lit_hi) & (hi > L.g_lit_hi));
-  return eg + ec + map * (qu * qu + qv * qv) + step_lo + step_hi;
+LG_INLINE float8 lg_survival8(float8 z, float8 a, float8 b) {
+  const float8 hi = fmax(a, b), lo = fmin(a, b);
+  const float8 c1 = 0.5f * (hi - lo), c2 = 0.5f * (hi + lo);
+  const float8 m = c2 - z;
+  return select(select(0.5f - z / hi, m * m / (2.0f * hi * lo), z > c1), (float8)(0.0f), (hi <= 0.0f) | (z >= c2));
+}
+
+LG_INLINE float8 lg_phi_signed8(float8 z, float8 a, float8 b) {
+  return select(lg_phi8(-z, a, b) - z, lg_phi8(z, a, b), z >= 0.0f);
+}
+LG_INLINE float8 lg_survival_signed8(float8 z, float8 a, float8 b) {
+  return select(1.0f - lg_survival8(-z, a, b), lg_survival8(z, a, b), z >= 0.0f);
+}
+
+/* lg_angle_mixed, lane by lane. */
+LG_INLINE void lg_angle_mixed8(float8 lx, float8 ly, float8 lz, float8 r, float8 inv_r, float8 sin_g, float3 eu, float3 ev,
+                               float8* guv, float8* cuv) {
+  const float8 du = lx * eu.x + ly * eu.y + lz * eu.z, dv = lx * ev.x + ly * ev.y + lz * ev.z;
+  const float8 inv_r3 = inv_r * inv_r * inv_r;
+  const float8 fu = -eu.z * inv_r + lz * du * inv_r3, fv = -ev.z * inv_r + lz * dv * inv_r3;
+  const float8 fuv = (eu.z * dv + ev.z * du - 3.0f * lz * du * dv * inv_r * inv_r) * inv_r3;
+  *guv = -fuv / sin_g + fu * fv * (lz * inv_r) / (sin_g * sin_g * sin_g);
+  const float8 rho2 = lx * lx + ly * ly;
+  const float8 cru = lx * eu.y - ly * eu.x;
+  *cuv = (ev.x * eu.y - ev.y * eu.x) / rho2 - 2.0f * cru * (lx * ev.x + ly * ev.y) / (rho2 * rho2);
+}
+
+/* lg_angle_derivatives, lane by lane (ld = (lx, ly, lz), e uniform). */
+LG_INLINE void lg_angle_derivatives8(float8 lx, float8 ly, float8 lz, float8 r, float8 inv_r, float8 sin_g, float3 e,
+                                     float8* g1, float8* g2, float8* c1, float8* c2) {
+  const float8 de = lx * e.x + ly * e.y + lz * e.z;
+  const float8 inv_r3 = inv_r * inv_r * inv_r;
+  const float8 wz = lz * inv_r;
+  const float8 f1 = -e.z * inv_r + lz * de * inv_r3;
+  const float8 f2 = (2.0f * e.z * de + lz - 3.0f * lz * de * de * inv_r * inv_r) * inv_r3;
+  *g1 = (e.z - wz * de * inv_r) / (r * sin_g);
+  *g2 = -f2 / sin_g + f1 * f1 * wz / (sin_g * sin_g * sin_g);
+  const float8 rho2 = lx * lx + ly * ly;
+  const float8 cr = lx * e.y - ly * e.x;
+  *c1 = cr / rho2;
+  *c2 = -2.0f * cr * (lx * e.x + ly * e.y) / (rho2 * rho2);
 }
 
 /* Eight slots per work item with explicit float8 arithmetic (CPU devices: one AVX lane per
@@ -400,8 +588,17 @@ __kernel void lg_direct_far8(__constant const lg_face* faces, LG_LUM_SPACE const
     float8 tc, tg;
     lg_locate8(angles + L.c_angles, L.n_c, luts + L.c_lut, L.c_lut_size, L.c_lut_scale, L.c_inv_step, c, &ic, &tc);
     lg_locate8(angles + L.g_angles, L.n_gamma, luts + L.g_lut, L.g_lut_size, L.g_lut_scale, L.g_inv_step, gamma, &ig, &tg);
-    const float8 I = lg_fetch8(L, LG_LID_TABLE_ARGS, ic, tc, ig, tg, gamma);
-    const float8 geometric = h * inv_r * inv_r * inv_r * mean;
+    {
+      const int8 at_end = (gamma == L.g_lit_hi) & (ig > 0) & (tg <= 0.0f);
+      ig = select(ig, ig - 1, at_end);
+      tg = select(tg, (float8)(1.0f), at_end);
+    }
+    float8 i00, i10, i01, i11, kg0, kg1, kc0, kc1;
+    lg_fetch8(L, LG_LID_TABLE_ARGS, ic, tc, ig, tg, &i00, &i10, &i01, &i11, &kg0, &kg1, &kc0, &kc1);
+    const float8 low = i00 + (i10 - i00) * tc, high = i01 + (i11 - i01) * tc;
+    const int8 lit = (gamma >= L.g_lit_lo) & (gamma <= L.g_lit_hi);
+    const float8 centre_i = select((float8)(0.0f), low + (high - low) * tg, lit);
+    const float8 geometric = h * inv_r * inv_r * inv_r;
     const float3 eu = (float3)(dot(lum->to_local0.xyz, F.u_axis.xyz), dot(lum->to_local1.xyz, F.u_axis.xyz),
                                dot(lum->to_local2.xyz, F.u_axis.xyz));
     const float3 ev = (float3)(dot(lum->to_local0.xyz, F.v_axis.xyz), dot(lum->to_local1.xyz, F.v_axis.xyz),
@@ -410,11 +607,78 @@ __kernel void lg_direct_far8(__constant const lg_face* faces, LG_LUM_SPACE const
                                           : lg_gather8(angles + L.c_angles + 1, ic) - lg_gather8(angles + L.c_angles, ic);
     const float8 wg = L.g_inv_step > 0.0f ? (float8)(1.0f / L.g_inv_step)
                                           : lg_gather8(angles + L.g_angles + 1, ig) - lg_gather8(angles + L.g_angles, ig);
-    const float8 bound = lg_curvature_bound8(L, angles, lx * inv_r, ly * inv_r, lz * inv_r, eu, ev, F.du * inv_r,
-                                             F.dv * inv_r, c, gamma, ic, tc, wc, ig, tg, wg);
+    /* lg_far_illuminance's corrections (same operations, lane by lane); where they do not hold
+     * the bound is infinite, so that lg_direct_refine takes the texel. */
+    __global const float* t = angles + L.curv;
+    const float8 r = r2 * inv_r;
+    const float8 sin_raw = sqrt(lx * lx + ly * ly) * inv_r;
+    const float8 sin_g = fmax(sin_raw, 1e-6f);
+    float8 gu1, gu2, cu1, cu2, gv1, gv2, cv1, cv2, guv, cuv;
+    lg_angle_derivatives8(lx, ly, lz, r, inv_r, sin_g, eu, &gu1, &gu2, &cu1, &cu2);
+    lg_angle_derivatives8(lx, ly, lz, r, inv_r, sin_g, ev, &gv1, &gv2, &cv1, &cv2);
+    lg_angle_mixed8(lx, ly, lz, r, inv_r, sin_g, eu, ev, &guv, &cuv);
+    const float8 Gu = gu1 * (F.du * LG_RAD_TO_DEG), Gv = gv1 * (F.dv * LG_RAD_TO_DEG);
+    const float8 Cu = cu1 * (F.du * LG_RAD_TO_DEG), Cv = cv1 * (F.dv * LG_RAD_TO_DEG);
+    const float8 aGu = fabs(Gu), aGv = fabs(Gv), aCu = fabs(Cu), aCv = fabs(Cv);
+    const float8 span_g = aGu + aGv, span_c = aCu + aCv;
+    const float8 lo = gamma - 0.5f * span_g, hi = gamma + 0.5f * span_g;
+    const float dudu = F.du * F.du, dudv = F.du * F.dv, dvdv = F.dv * F.dv;
+    const float8 eps_g = LG_RAD_TO_DEG * ((fabs(gu2) * dudu + fabs(gv2) * dvdv) * (1.0f / 12.0f) + 0.25f * fabs(guv) * dudv);
+    const float8 eps_c = LG_RAD_TO_DEG * ((fabs(cu2) * dudu + fabs(cv2) * dvdv) * (1.0f / 12.0f) + 0.25f * fabs(cuv) * dudv);
+    const float8 node0 = gamma - tg * wg, node1 = node0 + wg;
+    const float8 tie = 1e-4f * wg;
+    const int8 hi_at1 = L.jump_hi > 0.0f ? fabs(node1 - L.g_lit_hi) < tie : (int8)(0);
+    const int8 hi_at0 = L.jump_hi > 0.0f ? fabs(node0 - L.g_lit_hi) < tie : (int8)(0);
+    const int8 lo_at0 = L.jump_lo > 0.0f ? fabs(node0 - L.g_lit_lo) < tie : (int8)(0);
+    const int8 lo_at1 = L.jump_lo > 0.0f ? fabs(node1 - L.g_lit_lo) < tie : (int8)(0);
+    const int8 holds = (sin_raw > 1e-6f) & (lo > 0.0f) & (hi < 180.0f) & (0.5f * span_g + eps_g < t[LG_CURV_MIN_STEP]) &
+                       (L.n_c <= 2 ? (int8)(-1) : (0.5f * span_c + eps_c < t[LG_CURV_MIN_STEP + 1])) &
+                       (lit | ((gamma > L.g_lit_hi) & hi_at0) | ((gamma < L.g_lit_lo) & lo_at1));
+    const int8 dark = ~lit & ((hi < L.g_lit_lo) | (lo > L.g_lit_hi));
+    const float8 slope_g = (high - low) / wg;
+    const float8 slope_c = ((i10 - i00) * (1.0f - tg) + (i11 - i01) * tg) / wc;
+    const float8 twist = ((i11 - i01) - (i10 - i00)) / (wc * wg);
+    const float8 z0 = tg * wg, z1 = (1.0f - tg) * wg;
+    const float8 shift_g = (LG_RAD_TO_DEG / 24.0f) * (dudu * gu2 + dvdv * gv2);
+    const float8 shift_c = (LG_RAD_TO_DEG / 24.0f) * (dudu * cu2 + dvdv * cv2);
+    const float8 pg0 = lg_phi_signed8(z0 + shift_g, aGu, aGv), pg1 = lg_phi_signed8(z1 - shift_g, aGu, aGv);
+    const float8 pc0 = lg_phi_signed8(tc * wc + shift_c, aCu, aCv), pc1 = lg_phi_signed8((1.0f - tc) * wc - shift_c, aCu, aCv);
+    const float8 lit_mean = centre_i + slope_g * shift_g + slope_c * shift_c + twist * (Gu * Cu + Gv * Cv) * (1.0f / 12.0f) +
+                            kg0 * pg0 + kg1 * pg1 + kc0 * pc0 + kc1 * pc1;
+    /* The step: taken away inside the range, the lit sliver alone outside it. */
+    const float8 step_in = select(select((float8)(0.0f), low, lo_at0), high, hi_at1);
+    const float8 z_in = select(select((float8)(0.0f), z0 + shift_g, lo_at0), z1 - shift_g, hi_at1);
+    const float8 step_out = select(high, low, hi_at0);
+    const float8 z_out = select(z1 - shift_g, z0 + shift_g, hi_at0);
+    const float8 step = select(step_out, step_in, lit);
+    const float8 step_z = select(z_out, z_in, lit);
+    const int8 hi_step = select(hi_at0, hi_at1, lit);
+    const int planar_hi = fabs(L.g_lit_hi - 90.0f) < 1e-4f, planar_lo = fabs(L.g_lit_lo - 90.0f) < 1e-4f;
+    const int8 planar = select((int8)(planar_lo ? -1 : 0), (int8)(planar_hi ? -1 : 0), hi_step);
+    const float8 az = fabs(eu.z) * F.du, bz = fabs(ev.z) * F.dv;
+    const float8 beyond_plane = select(lg_survival_signed8(lz, az, bz), lg_survival_signed8(-lz, az, bz), hi_step);
+    const float8 surv = select(lg_survival_signed8(step_z, aGu, aGv), select(1.0f - beyond_plane, beyond_plane, lit), planar);
+    const float8 mean_i = select(step_out * surv + select(kg1 * pg1, kg0 * pg0, hi_at0), lit_mean - step_in * surv, lit);
+    const float8 cov = select((float8)(0.0f),
+                              -0.25f * ((slope_g * Gu + slope_c * Cu) * a * F.du + (slope_g * Gv + slope_c * Cv) * b * F.dv) *
+                                  inv_r * inv_r,
+                              lit);
+    const float8 q = (F.du + F.dv) * inv_r;
+    const float8 half_g = 0.5f * span_g + eps_g + fabs(shift_g), half_c = 0.5f * span_c + eps_c + fabs(shift_c);
+    const float8 kinks_g = select((float8)(0.0f), fabs(kg0), z0 < half_g) + select((float8)(0.0f), fabs(kg1), z1 < half_g);
+    const float8 kinks_c = select((float8)(0.0f), fabs(kc0), tc * wc < half_c) +
+                           select((float8)(0.0f), fabs(kc1), (1.0f - tc) * wc < half_c);
+    const float8 hi_g = fmax(aGu, aGv);
+    const float8 step_left = select((float8)(0.0f), fabs(step) * select((float8)(1.0f), fmin(eps_g / hi_g, 1.0f), hi_g > 0.0f),
+                                    (fabs(step_z) < half_g) & ~planar);
+    const float8 left = 0.5f * (kinks_g * eps_g + kinks_c * eps_c) + step_left +
+                        1.5f * q * (fabs(kg0) * pg0 + fabs(kg1) * pg1 + fabs(kc0) * pc0 + fabs(kc1) * pc1 + fabs(step) * surv) +
+                        q * (fabs(slope_g) * eps_g + fabs(slope_c) * eps_c);
+    const float8 value = select(select(centre_i * geometric * mean, geometric * (mean * mean_i + cov), holds), (float8)(0.0f), dark);
+    const float8 bound = select(select((float8)(INFINITY), fabs(geometric * mean) * left, holds), (float8)(0.0f), dark);
     const int8 near = r2 <= near_r2;
-    e += select(lum->position.w * I * geometric, (float8)(0.0f), near);
-    err += select(lum->position.w * fabs(geometric) * bound, (float8)(INFINITY), near);
+    e += select(lum->position.w * value, (float8)(0.0f), near);
+    err += select(lum->position.w * bound, (float8)(INFINITY), near);
   }
   vstore8(select((float8)(0.0f), e, valid), 0, direct_lux + slot0);
   vstore8(select((float8)(0.0f), err, valid), 0, bound_lux + slot0);
@@ -468,22 +732,33 @@ __kernel void lg_direct_refine(__constant const lg_face* faces, LG_LUM_SPACE con
   const float3 centre = corner + (0.5f * F.du) * u + (0.5f * F.dv) * v;
   const float s = fmax(F.du, F.dv);
   const float tol = lg_texel_tolerance(direct_lux[t], face_max[f]);
+  /* The far values and bounds of the first LG_REFINE_CACHE luminaires are kept for the second
+   * pass; beyond that they are computed again. */
+  float cached_value[LG_REFINE_CACHE], cached_screen[LG_REFINE_CACHE];
   float root_sum = 0.0f;
   for (int k = 0; k < luminaire_count; ++k) {
     float screen;
     float4 split;
-    lg_far_illuminance(&lums[k], lids[lums[k].lid], LG_LID_TABLE_ARGS, angles, luts, centre, u, v, n, F.du, F.dv, &screen,
-                       &split);
+    bool modelled;
+    const float value = lg_far_illuminance(&lums[k], lids[lums[k].lid], LG_LID_TABLE_ARGS, angles, luts, centre, u, v, n,
+                                           F.du, F.dv, &screen, &split, &modelled);
+    if (k < LG_REFINE_CACHE) cached_value[k] = value, cached_screen[k] = screen;
     root_sum += sqrt(lums[k].position.w * screen);
   }
   float e = 0.0f;
   for (int k = 0; k < luminaire_count; ++k) {
     const lg_lid L = lids[lums[k].lid];
     const float w = lums[k].position.w;
-    float screen;
-    float4 split;
-    const float far_value = lg_far_illuminance(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, centre, u, v, n, F.du, F.dv,
-                                               &screen, &split);
+    float far_value, screen;
+    if (k < LG_REFINE_CACHE) {
+      far_value = cached_value[k];
+      screen = cached_screen[k];
+    } else {
+      float4 split;
+      bool modelled;
+      far_value = lg_far_illuminance(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, centre, u, v, n, F.du, F.dv, &screen,
+                                     &split, &modelled);
+    }
     const float share = root_sum > 0.0f ? tol * sqrt(w * screen) / root_sum : 0.0f;
     const float3 d = centre - lums[k].position.xyz;
     /* Only where this luminaire's own bound exceeds its share, or its near field holds the cell. */

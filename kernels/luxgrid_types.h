@@ -67,7 +67,8 @@ typedef cl_int lg_int;
  * evaluated per luminaire and texel. */
 #define LG_REFINE_DEPTH 10
 #define LG_REFINE_STACK 32
-#define LG_REFINE_BUDGET 1024
+#define LG_REFINE_BUDGET 4096
+#define LG_REFINE_CACHE 16 /* luminaires whose far values lg_direct_refine keeps */
 /* Layout of one distribution's tables in the angle buffer, from lg_lid.curv. Kink strengths
  * in gamma are in cd per degree; in C, in cd per degree of arc (the slope change per degree of
  * C divided by sin(gamma)), so that they stay finite at the poles. */

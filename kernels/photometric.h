@@ -30,14 +30,16 @@ LG_INLINE void lg_locate(__global const float* ang, int n, __global const int* l
 /* The LID atlas is an image (LG_LID_IMAGE defined, the default on GPUs) or, on devices whose
  * image reads are slow software paths (PoCL on CPUs, see host/device_quirks.hpp), the same
  * texels in a plain buffer with row pitch lid_pitch. Either way the four texels are fetched
- * exactly and blended here, because GPU linear filtering keeps only 8 bits of the fraction. */
+ * exactly and blended here, because GPU linear filtering keeps only 8 bits of the fraction.
+ * Each texel is a float4 (docs/lid-encoding.md): x the candela value, y the signed slope change
+ * in gamma at that node (cd/deg), z the signed slope change in C (cd per degree of C), w 0. */
 #ifdef LG_LID_IMAGE
 #define LG_LID_TABLE_PARAM __read_only image2d_t lid_table, const int lid_pitch
 __constant sampler_t lg_lid_sampler = CLK_NORMALIZED_COORDS_FALSE | CLK_ADDRESS_CLAMP_TO_EDGE | CLK_FILTER_NEAREST;
-#define LG_LID_FETCH(px, py) read_imagef(lid_table, lg_lid_sampler, (int2)((px), (py))).x
+#define LG_LID_FETCH(px, py) read_imagef(lid_table, lg_lid_sampler, (int2)((px), (py)))
 #else
 #define LG_LID_TABLE_PARAM __global const float* lid_table, const int lid_pitch
-#define LG_LID_FETCH(px, py) lid_table[(py) * lid_pitch + (px)]
+#define LG_LID_FETCH(px, py) vload4((py) * lid_pitch + (px), lid_table)
 #endif
 #define LG_LID_TABLE_ARGS lid_table, lid_pitch
 
@@ -59,10 +61,10 @@ LG_INLINE float lg_intensity_at(lg_lid L, LG_LID_TABLE_PARAM, __global const flo
   lg_locate(angles + L.c_angles, L.n_c, luts + L.c_lut, L.c_lut_size, L.c_lut_scale, L.c_inv_step, c, &ic, &tc);
   lg_locate(angles + L.g_angles, L.n_gamma, luts + L.g_lut, L.g_lut_size, L.g_lut_scale, L.g_inv_step, gamma, &ig, &tg);
   const int x = L.atlas_x + ic, y = L.atlas_y + ig;
-  const float i00 = LG_LID_FETCH(x, y);
-  const float i10 = LG_LID_FETCH(x + 1, y);
-  const float i01 = LG_LID_FETCH(x, y + 1);
-  const float i11 = LG_LID_FETCH(x + 1, y + 1);
+  const float i00 = LG_LID_FETCH(x, y).x;
+  const float i10 = LG_LID_FETCH(x + 1, y).x;
+  const float i01 = LG_LID_FETCH(x, y + 1).x;
+  const float i11 = LG_LID_FETCH(x + 1, y + 1).x;
   const float low = i00 + (i10 - i00) * tc;  /* gamma = ga[ig] */
   const float high = i01 + (i11 - i01) * tc; /* gamma = ga[ig + 1] */
   /* Outside the measured gamma range there is no light, with no ramp (the cell beyond the last
@@ -106,23 +108,31 @@ LG_INLINE void lg_locate8(__global const float* ang, int n, __global const int* 
   *t_out = vload8(0, tv);
 }
 
-/* The bilinear blend of lg_intensity_at for located angles (ic, tc) and (ig, tg). */
-LG_INLINE float8 lg_fetch8(lg_lid L, LG_LID_TABLE_PARAM, int8 ic, float8 tc, int8 ig, float8 tg, float8 gamma) {
+/* The four atlas texels around located angles, lane by lane: candela values i00..i11 (C, gamma
+ * corners) and the kinks at the two gamma nodes (interpolated in C) and at the two C nodes
+ * (interpolated in gamma). */
+LG_INLINE void lg_fetch8(lg_lid L, LG_LID_TABLE_PARAM, int8 ic, float8 tc, int8 ig, float8 tg, float8* i00, float8* i10,
+                         float8* i01, float8* i11, float8* kg0, float8* kg1, float8* kc0, float8* kc1) {
   int xv[8], yv[8];
   vstore8(ic + L.atlas_x, 0, xv);
   vstore8(ig + L.atlas_y, 0, yv);
-  float v00[8], v10[8], v01[8], v11[8];
+  float a00[8], a10[8], a01[8], a11[8], g00[8], g10[8], g01[8], g11[8], c00[8], c10[8], c01[8], c11[8];
   for (int j = 0; j < 8; ++j) {
-    v00[j] = LG_LID_FETCH(xv[j], yv[j]);
-    v10[j] = LG_LID_FETCH(xv[j] + 1, yv[j]);
-    v01[j] = LG_LID_FETCH(xv[j], yv[j] + 1);
-    v11[j] = LG_LID_FETCH(xv[j] + 1, yv[j] + 1);
+    const float4 t00 = LG_LID_FETCH(xv[j], yv[j]);
+    const float4 t10 = LG_LID_FETCH(xv[j] + 1, yv[j]);
+    const float4 t01 = LG_LID_FETCH(xv[j], yv[j] + 1);
+    const float4 t11 = LG_LID_FETCH(xv[j] + 1, yv[j] + 1);
+    a00[j] = t00.x, a10[j] = t10.x, a01[j] = t01.x, a11[j] = t11.x;
+    g00[j] = t00.y, g10[j] = t10.y, g01[j] = t01.y, g11[j] = t11.y;
+    c00[j] = t00.z, c10[j] = t10.z, c01[j] = t01.z, c11[j] = t11.z;
   }
-  const float8 i00 = vload8(0, v00), i10 = vload8(0, v10), i01 = vload8(0, v01), i11 = vload8(0, v11);
-  const float8 low = i00 + (i10 - i00) * tc;
-  const float8 high = i01 + (i11 - i01) * tc;
-  const float8 value = low + (high - low) * tg;
-  return select(value, (float8)(0.0f), (gamma < L.g_lit_lo) | (gamma > L.g_lit_hi));
+  *i00 = vload8(0, a00), *i10 = vload8(0, a10), *i01 = vload8(0, a01), *i11 = vload8(0, a11);
+  const float8 G00 = vload8(0, g00), G10 = vload8(0, g10), G01 = vload8(0, g01), G11 = vload8(0, g11);
+  const float8 C00 = vload8(0, c00), C10 = vload8(0, c10), C01 = vload8(0, c01), C11 = vload8(0, c11);
+  *kg0 = G00 + (G10 - G00) * tc;
+  *kg1 = G01 + (G11 - G01) * tc;
+  *kc0 = C00 + (C01 - C00) * tg;
+  *kc1 = C10 + (C11 - C10) * tg;
 }
 
 /* Width of interval i of an axis (lg_locate's grid). */

@@ -6,15 +6,11 @@
 // a wall. Contract promise checked: every texel with E above 1 % of its face's maximum is within
 // 0.1 % of its cell mean.
 //
-// OPEN DEFECT, so both tests are DISABLED_ (ctest lists them as not run): the far rule corrects
-// only the geometric term, not the curvature of the intensity across a cell. Measured worst
-// errors with the current rule, texels above 1 % of the face maximum:
-//   Gaussian sigma 4 deg: 4.7 % at 5 cm, 16 % at 10 cm, 19 % at 25 cm (tilted 25/0/40: 21 %);
-//   sigma 8 deg: 1.1 %, 3.8 %, 4.9 %; sigma 15 deg: 0.22 %, 0.67 %, 1.0 %; sigma 4 at 1 cm: 0.81 %;
-//   the 15 x 5 degree asymmetric table tilted: 2.3 %; 2 cm from a wall: 0.61 %.
-// A per-degree curvature rule (docs/wip/narrow-beam-curvature.patch) brings every case here under
-// 2.2e-4, but sub-samples steep cut-offs so finely that bench/office8.json costs 600 ms per
-// update instead of 7 ms; docs/direct.md says what remains to be done.
+// Also a table measured to 90 degrees with light at the horizon (a step, integrated over the
+// lit part of each cell exactly), and the example office's own kinked luminaire. Before the
+// curvature rule (docs/direct.md, "The intensity's variation across a cell") the worst errors
+// here were 4.7 % (sigma 4, 5 cm), 16 % (10 cm), 21 % (tilted, 25 cm), 6.3 % for the office
+// luminaire 0.4 m below the ceiling at 5 cm and 37 % tilted at 10 cm.
 #include <gtest/gtest.h>
 
 #include <luxgrid/photometry.hpp>
@@ -105,6 +101,69 @@ double cell_mean(const std::function<double(const Vec3&)>& E, const FaceGrid& g,
   return previous;
 }
 
+// Cell mean over the part of the cell on the lit side of a plane through the source (normal
+// `lit_normal`: lit where (p - source) . lit_normal > 0), for a table that ends at 90 degrees
+// with light at the end: the integrand steps there, which a midpoint rule resolves only as
+// 1/m. The clipped polygon is cut into triangles, each split into k^2 similar ones with the
+// centroid rule (exact for linear functions; the integrand is smooth apart from the table's
+// kinks), k doubling until two estimates agree to 2e-6, at most k = 256.
+double clipped_cell_mean(const std::function<double(const Vec3&)>& E, const FaceGrid& g, int iu, int iv,
+                         const Vec3& source, const Vec3& lit_normal) {
+  const auto at = [&](double a, double b) {
+    return Vec3{g.origin[0] + a * g.u_axis[0] + b * g.v_axis[0], g.origin[1] + a * g.u_axis[1] + b * g.v_axis[1],
+                g.origin[2] + a * g.u_axis[2] + b * g.v_axis[2]};
+  };
+  const auto side = [&](const Vec3& p) {
+    return (p[0] - source[0]) * lit_normal[0] + (p[1] - source[1]) * lit_normal[1] + (p[2] - source[2]) * lit_normal[2];
+  };
+  std::vector<Vec3> poly = {at(iu * g.du, iv * g.dv), at((iu + 1) * g.du, iv * g.dv), at((iu + 1) * g.du, (iv + 1) * g.dv),
+                            at(iu * g.du, (iv + 1) * g.dv)};
+  std::vector<Vec3> clipped;  // Sutherland-Hodgman against one plane
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Vec3& a = poly[i];
+    const Vec3& b = poly[(i + 1) % poly.size()];
+    const double sa = side(a), sb = side(b);
+    if (sa > 0) clipped.push_back(a);
+    if ((sa > 0) != (sb > 0)) {
+      const double t = sa / (sa - sb);
+      clipped.push_back({a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])});
+    }
+  }
+  if (clipped.size() < 3) return 0.0;
+  const auto lerp = [](const Vec3& a, const Vec3& b, double t) {
+    return Vec3{a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])};
+  };
+  const auto triangle_area = [](const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Vec3 e{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, f{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const Vec3 x{e[1] * f[2] - e[2] * f[1], e[2] * f[0] - e[0] * f[2], e[0] * f[1] - e[1] * f[0]};
+    return 0.5 * std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+  };
+  double previous = -1;
+  for (int k = 4; k <= 256; k *= 2) {
+    double sum = 0;
+    for (std::size_t t = 1; t + 1 < clipped.size(); ++t) {
+      const Vec3 &a = clipped[0], &b = clipped[t], &c = clipped[t + 1];
+      const double small = triangle_area(a, b, c) / (static_cast<double>(k) * k);
+      // Sub-triangles of the k x k split in barycentric steps: centroids of the upright and
+      // the inverted ones.
+      for (int i = 0; i < k; ++i) {
+        for (int j = 0; j + i < k; ++j) {
+          const auto point = [&](double bi, double bj) {
+            const Vec3 p = lerp(a, b, bi / k);
+            return Vec3{p[0] + (c[0] - a[0]) * bj / k, p[1] + (c[1] - a[1]) * bj / k, p[2] + (c[2] - a[2]) * bj / k};
+          };
+          sum += E(point(i + 1.0 / 3, j + 1.0 / 3)) * small;
+          if (i + j + 1 < k) sum += E(point(i + 2.0 / 3, j + 2.0 / 3)) * small;
+        }
+      }
+    }
+    const double mean = sum / (g.du * g.dv);
+    if (previous >= 0 && std::fabs(mean - previous) <= 2e-6 * std::max(mean, 1e-12)) return mean;
+    previous = mean;
+  }
+  return previous;
+}
+
 class CellMeanReference : public test::DeviceTest {
  protected:
   struct Case {
@@ -113,6 +172,7 @@ class CellMeanReference : public test::DeviceTest {
     Vec3 position, rotation_deg;
     double texel;
     std::vector<Face> faces;  // checked faces
+    bool step_at_90 = false;  // the table ends at 90 degrees with light there (clipped_cell_mean)
   };
 
   // Worst relative error over the texels of `faces` above 1 % of that face's maximum.
@@ -136,7 +196,9 @@ class CellMeanReference : public test::DeviceTest {
           for (int iu = 0; iu < g.nu; ++iu) {
             const float device = out.direct_lux[first + static_cast<std::size_t>(iv * g.nu + iu)];
             if (device <= 0.01f * face_max) continue;
-            const double ref = cell_mean(E, g, iu, iv);
+            // The luminaire's local -z (gamma = 0) in the room: the lit side of gamma = 90.
+            const double ref = c.step_at_90 ? clipped_cell_mean(E, g, iu, iv, c.position, {-R[0][2], -R[1][2], -R[2][2]})
+                                            : cell_mean(E, g, iu, iv);
             const double rel = std::fabs(device - ref) / ref;
             worst = std::max(worst, rel);
             ++checked;
@@ -153,7 +215,7 @@ class CellMeanReference : public test::DeviceTest {
   }
 };
 
-TEST_F(CellMeanReference, DISABLED_NarrowBeamsHoldTheirCellMeans) {
+TEST_F(CellMeanReference, NarrowBeamsHoldTheirCellMeans) {
   const Photometry b4 = gaussian_beam(4), b8 = gaussian_beam(8), b15 = gaussian_beam(15);
   const Vec3 down{2.0, 1.5, 2.6};  // 1.75 m above the working plane at 0.85 m
   for (double texel : {0.05, 0.10, 0.25}) {
@@ -167,11 +229,22 @@ TEST_F(CellMeanReference, DISABLED_NarrowBeamsHoldTheirCellMeans) {
   worst_error({"gaussian sigma 8 deg, at wall_x1", &b8, down, {0, -90, 0}, 0.05, {Face::wall_x1}});
 }
 
-TEST_F(CellMeanReference, DISABLED_AsymmetricTiltedAndNearAWall) {
+TEST_F(CellMeanReference, AsymmetricTiltedAndNearAWall) {
   const Photometry asym = asymmetric_table();
   worst_error({"asymmetric, tilted 30/20/45", &asym, {2.0, 1.5, 2.4}, {30, 20, 45}, 0.1, {Face::workplane, Face::floor}});
   worst_error({"asymmetric, 2 cm from wall_y0", &asym, {2.0, 0.02, 2.4}, {0, 0, 0}, 0.05,
                {Face::wall_y0, Face::floor, Face::workplane}});
+}
+
+// A table measured to 90 degrees only, with 230 cd at the horizon: a step there, which lands
+// on the walls at the luminaire's height (tilted, so that it crosses them obliquely).
+TEST_F(CellMeanReference, StepAtTheEndOfTheMeasuredRange) {
+  const Photometry down = table(steps(0, 360, 15), steps(0, 90, 7.5),
+                                [](double c, double g) { return 500.0 - 3.0 * g + 40.0 * std::cos(c * k_pi / 180); });
+  worst_error({"step at 90, level", &down, {1.2, 1.1, 1.9}, {0, 0, 0}, 0.07,
+               {Face::wall_x0, Face::wall_y0, Face::wall_x1, Face::floor}, true});
+  worst_error({"step at 90, tilted 0/25/10", &down, {2.9, 1.8, 1.6}, {0, 25, 10}, 0.07,
+               {Face::wall_x0, Face::wall_x1, Face::wall_y0, Face::wall_y1, Face::ceiling}, true});
 }
 
 // The example office's direct-indirect luminaire (5 degree table with a sharp uplight peak at

@@ -54,6 +54,7 @@ int near_subcell_count(Real s, Real r2) {
 template <class Real>
 struct CurvatureBound {
   Real screen = 0;
+  bool modelled = false;  ///< the far rule's corrections hold (set by the caller's far value)
   Real kink_u = 0, kink_v = 0, step_u = 0, step_v = 0;
 };
 

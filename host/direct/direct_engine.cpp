@@ -16,11 +16,11 @@
 namespace luxgrid::detail {
 namespace {
 
-bool supports_r_float_images(const cl::Context& context) {
+bool supports_rgba_float_images(const cl::Context& context) {
   std::vector<cl::ImageFormat> formats;
   context.getSupportedImageFormats(CL_MEM_READ_ONLY, CL_MEM_OBJECT_IMAGE2D, &formats);
   for (const cl::ImageFormat& f : formats)
-    if (f.image_channel_order == CL_R && f.image_channel_data_type == CL_FLOAT) return true;
+    if (f.image_channel_order == CL_RGBA && f.image_channel_data_type == CL_FLOAT) return true;
   return false;
 }
 
@@ -98,9 +98,9 @@ DirectEngine::DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face
   try {
     cl::Device& dev = runtime.device();
     lid_image_ = path.lid_in_image.value_or(!image_reads_are_slow(runtime.info()));
-    // CL_R / CL_FLOAT images are optional in OpenCL 1.2: without them the atlas goes into a
-    // buffer with the same layout (same lookup, same values).
-    if (lid_image_ && !(runtime.info().image_support && supports_r_float_images(runtime.context()))) lid_image_ = false;
+    // Without CL_RGBA / CL_FLOAT images (required of image-capable OpenCL 1.2 devices, but
+    // checked) the atlas goes into a buffer with the same layout (same lookup, same values).
+    if (lid_image_ && !(runtime.info().image_support && supports_rgba_float_images(runtime.context()))) lid_image_ = false;
     constexpr int k_buffer_atlas_max = 1 << 15;
     if (lid_image_) {
       const int max_w = static_cast<int>(std::min<std::size_t>(dev.getInfo<CL_DEVICE_IMAGE2D_MAX_WIDTH>(), k_buffer_atlas_max));
@@ -155,7 +155,7 @@ DirectEngine::DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face
     angles_buf_ = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, atlas_.angles.size() * sizeof(float), atlas_.angles.data());
     luts_buf_ = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, atlas_.luts.size() * sizeof(cl_int), atlas_.luts.data());
     if (lid_image_) {
-      atlas_image_ = cl::Image2D(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, cl::ImageFormat(CL_R, CL_FLOAT),
+      atlas_image_ = cl::Image2D(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, cl::ImageFormat(CL_RGBA, CL_FLOAT),
                                  static_cast<std::size_t>(atlas_.width), static_cast<std::size_t>(atlas_.height), 0,
                                  atlas_.texels.data());
     } else {
@@ -282,22 +282,6 @@ void DirectEngine::run(DirectRun& out, bool read_texels) {
     cl_int refine_count = 0;
     q.enqueueReadBuffer(refine_count_buf_, CL_TRUE, 0, sizeof(cl_int), &refine_count, nullptr, &read_count);
     refined_count_ = static_cast<std::size_t>(std::max<cl_int>(refine_count, 0));
-    if (std::getenv("LG_DEBUG_REFINE")) {
-      std::vector<cl_int> list(refined_count_);
-      std::vector<float> bound(slot_count_), val(slot_count_);
-      if (refined_count_) q.enqueueReadBuffer(refine_list_buf_, CL_TRUE, 0, refined_count_ * sizeof(cl_int), list.data());
-      q.enqueueReadBuffer(bound_buf_, CL_TRUE, 0, slot_count_ * sizeof(float), bound.data());
-      q.enqueueReadBuffer(direct_buf_, CL_TRUE, 0, slot_count_ * sizeof(float), val.data());
-      std::fprintf(stderr, "refine: %zu texels\n", refined_count_);
-      std::sort(list.begin(), list.end());
-      for (std::size_t i = 0; i < list.size(); i += std::max<std::size_t>(1, list.size() / 40)) {
-        const int t = list[i];
-        int f = 0;
-        for (int k = 1; k < LG_FACE_COUNT; ++k) f += t >= faces_[k].first_texel ? 1 : 0;
-        const int li = t - faces_[f].first_texel;
-        std::fprintf(stderr, "  face %d iu %d iv %d value %g bound %g\n", f, li % faces_[f].nu, li / faces_[f].nu, val[t], bound[t]);
-      }
-    }
     if (refined_count_ > 0) {
       refine_kernel_.setArg(2, n_lum);
       const std::size_t refine_local = std::min<std::size_t>(local_size_, 16);
@@ -334,9 +318,6 @@ void DirectEngine::run(DirectRun& out, bool read_texels) {
       }
     }
     out.upload_ms = (upload() ? event_ms(upload) : 0.0) + event_ms(reset);
-    if (std::getenv("LG_DEBUG_REFINE"))
-      std::fprintf(stderr, "far %.3f max %.3f select %.3f refine %.3f\n", event_ms(far), event_ms(face_max), event_ms(select),
-                   refine() ? event_ms(refine) : 0.0);
     out.kernel_ms = event_ms(far) + event_ms(face_max) + event_ms(select) + (refine() ? event_ms(refine) : 0.0);
     out.reduction_ms = event_ms(flux) + event_ms(reduce);
     out.sensors_ms = sensors() ? event_ms(sensors) : 0.0;

@@ -4,8 +4,6 @@
 #include <cmath>
 #include <functional>
 #include <limits>
-#include <cstdio>
-#include <cstdlib>
 
 #include "host/direct/cell_mean_rule.hpp"
 #include "host/direct/luminaire_frame.hpp"
@@ -19,6 +17,7 @@ struct V3 {
   V3 operator+(const V3& o) const { return {x + o.x, y + o.y, z + o.z}; }
   V3 operator-(const V3& o) const { return {x - o.x, y - o.y, z - o.z}; }
   V3 operator*(Real s) const { return {x * s, y * s, z * s}; }
+  Real dot3(const Real* o) const { return x * o[0] + y * o[1] + z * o[2]; }
   Real dot(const V3& o) const { return x * o.x + y * o.y + z * o.z; }
 };
 
@@ -45,6 +44,8 @@ struct LumView {
   CurvatureTables tables;
   const float* c_axis = nullptr;  // the distribution's C and gamma nodes (atlas angles)
   const float* g_axis = nullptr;
+  const LidAtlas* atlas = nullptr;  // its texels (slope changes at the nodes)
+  int atlas_x = 0, atlas_y = 0;
 
   V3<Real> local(const V3<Real>& d) const { return {row0.dot(d), row1.dot(d), row2.dot(d)}; }
   void angles(const V3<Real>& local_dir, Real& c, Real& gamma) const {
@@ -67,21 +68,81 @@ struct FaceView {
   int nu, nv;
 };
 
-// The far value of one cell (without the candela scale) and its curvature bound (times the
-// geometric factor): lg_far_illuminance.
+// E[(Y - z)+] of a trapezoidal Y (lg_phi).
+template <class Real>
+Real phi(Real z, Real a, Real b) {
+  const Real hi = std::max(a, b), lo = std::min(a, b);
+  const Real c1 = Real(0.5) * (hi - lo), c2 = Real(0.5) * (hi + lo);
+  if (!(hi > Real(0)) || z >= c2) return Real(0);
+  if (z > c1) {
+    const Real m = c2 - z;
+    return m * m * m / (Real(6) * hi * lo);
+  }
+  return Real(0.5) * (c1 - z) - (c1 * c1 - z * z) / (Real(2) * hi) + lo * lo / (Real(6) * hi);
+}
+
+// P(Y > z) of a trapezoidal Y (lg_survival).
+template <class Real>
+Real survival(Real z, Real a, Real b) {
+  const Real hi = std::max(a, b), lo = std::min(a, b);
+  const Real c1 = Real(0.5) * (hi - lo), c2 = Real(0.5) * (hi + lo);
+  if (!(hi > Real(0)) || z >= c2) return Real(0);
+  if (z > c1) {
+    const Real m = c2 - z;
+    return m * m / (Real(2) * hi * lo);
+  }
+  return Real(0.5) - z / hi;
+}
+
+template <class Real>
+Real phi_signed(Real z, Real a, Real b) { return z >= Real(0) ? phi(z, a, b) : phi(-z, a, b) - z; }
+template <class Real>
+Real survival_signed(Real z, Real a, Real b) { return z >= Real(0) ? survival(z, a, b) : Real(1) - survival(-z, a, b); }
+
+// Mixed derivatives of gamma and C along eu, ev (lg_angle_mixed).
+template <class Real>
+void angle_mixed(const V3<Real>& ld, const V3<Real>& w, Real r, Real sin_g, const V3<Real>& eu, const V3<Real>& ev, Real& guv,
+                 Real& cuv) {
+  const Real du = ld.dot(eu), dv = ld.dot(ev);
+  const Real inv_r3 = Real(1) / (r * r * r);
+  const Real fu = -eu.z / r + ld.z * du * inv_r3, fv = -ev.z / r + ld.z * dv * inv_r3;
+  const Real fuv = (eu.z * dv + ev.z * du - Real(3) * ld.z * du * dv / (r * r)) * inv_r3;
+  guv = -fuv / sin_g + fu * fv * w.z / (sin_g * sin_g * sin_g);
+  const Real rho2 = ld.x * ld.x + ld.y * ld.y;
+  const Real cru = ld.x * eu.y - ld.y * eu.x;
+  cuv = (ev.x * eu.y - ev.y * eu.x) / rho2 - Real(2) * cru * (ld.x * ev.x + ld.y * ev.y) / (rho2 * rho2);
+}
+
+// Derivatives of gamma and C along e (lg_angle_derivatives).
+template <class Real>
+void angle_derivatives(const V3<Real>& ld, const V3<Real>& w, Real r, Real sin_g, const V3<Real>& e, Real& g1, Real& g2,
+                       Real& c1, Real& c2) {
+  const Real de = ld.dot(e);
+  const Real inv_r3 = Real(1) / (r * r * r);
+  const Real f1 = -e.z / r + ld.z * de * inv_r3;
+  const Real f2 = (Real(2) * e.z * de + ld.z - Real(3) * ld.z * de * de / (r * r)) * inv_r3;
+  g1 = (e.z - w.z * w.dot(e)) / (r * sin_g);
+  g2 = -f2 / sin_g + f1 * f1 * w.z / (sin_g * sin_g * sin_g);
+  const Real rho2 = ld.x * ld.x + ld.y * ld.y;
+  const Real cr = ld.x * e.y - ld.y * e.x;
+  c1 = cr / rho2;
+  c2 = Real(-2) * cr * (ld.x * e.x + ld.y * e.y) / (rho2 * rho2);
+}
+
+// The far value of one cell (without the candela scale) with its bounds (times the geometric
+// factor): lg_far_illuminance.
 template <class Real>
 Real far_value(const LumView<Real>& l, const FaceView<Real>& f, const V3<Real>& centre, CurvatureBound<Real>& bound) {
+  const Real deg = Real(57.295779513082320876);
   const V3<Real> d = centre - l.position;
   const Real h = std::max(-d.dot(f.n), Real(0));
   const Real r2 = d.dot(d);
   const Real r = std::sqrt(r2);
-  const Real geometric = h / (r2 * r) * far_cell_mean_factor(d.dot(f.u), d.dot(f.v), r2, f.du, f.dv);
-  const V3<Real> local = l.local(d);
+  const Real mean = far_cell_mean_factor(d.dot(f.u), d.dot(f.v), r2, f.du, f.dv);
+  const Real geometric = h / (r2 * r);
+  const V3<Real> ld = l.local(d);
   Real c, g;
-  l.angles(local, c, g);
-  const Real w[3] = {local.x / r, local.y / r, local.z / r};
-  const Real eu[3] = {l.row0.dot(f.u), l.row1.dot(f.u), l.row2.dot(f.u)};
-  const Real ev[3] = {l.row0.dot(f.v), l.row1.dot(f.v), l.row2.dot(f.v)};
+  l.angles(ld, c, g);
   // The interval of each angle on the table's axes (by search; the kernel uses its LUTs).
   const auto locate = [](const float* axis, int n, Real a, int& i, Real& t, Real& width) {
     i = static_cast<int>(std::upper_bound(axis, axis + n, static_cast<float>(a)) - axis) - 1;
@@ -93,14 +154,104 @@ Real far_value(const LumView<Real>& l, const FaceView<Real>& f, const V3<Real>& 
   Real tc = 0, tg = 0, wc = 1, wg = 1;
   locate(l.c_axis, l.tables.n_c, c, ic, tc, wc);
   locate(l.g_axis, l.tables.n_gamma, g, ig, tg, wg);
-  bound = curvature_bound<Real>(l.tables, w, eu, ev, f.du / r, f.dv / r, c, g, ic, tc, wc, ig, tg, wg);
-  const Real gabs = std::fabs(geometric);
-  bound.screen *= gabs;
-  bound.kink_u *= gabs;
-  bound.kink_v *= gabs;
-  bound.step_u *= gabs;
-  bound.step_v *= gabs;
-  return l.intensity(c, g) * geometric;
+  if (g == Real(l.tables.lit_hi) && ig > 0 && tg <= Real(0)) {  // the end of the range: the last lit interval
+    ig -= 1;
+    tg = 1;
+    wg = Real(l.g_axis[ig + 1]) - Real(l.g_axis[ig]);
+  }
+  const V3<Real> w = ld * (Real(1) / r);
+  const V3<Real> eu{l.row0.dot(f.u), l.row1.dot(f.u), l.row2.dot(f.u)};
+  const V3<Real> ev{l.row0.dot(f.v), l.row1.dot(f.v), l.row2.dot(f.v)};
+  const Real wa[3] = {w.x, w.y, w.z}, eua[3] = {eu.x, eu.y, eu.z}, eva[3] = {ev.x, ev.y, ev.z};
+  const Real qu = f.du / r, qv = f.dv / r;
+  bound = curvature_bound<Real>(l.tables, wa, eua, eva, qu, qv, c, g, ic, tc, wc, ig, tg, wg);
+  const Real gm = std::fabs(geometric * mean);
+  bound.kink_u *= gm;
+  bound.kink_v *= gm;
+  bound.step_u *= gm;
+  bound.step_v *= gm;
+  const Real centre_i = l.intensity(c, g);
+  const bool lit = !(g < Real(l.tables.lit_lo) || g > Real(l.tables.lit_hi));
+
+  const float* t = l.tables.t;
+  const Real sin_raw = std::sqrt(w.x * w.x + w.y * w.y);
+  const Real sin_g = std::max(sin_raw, Real(1e-6));
+  Real gu1, gu2, cu1, cu2, gv1, gv2, cv1, cv2, guv, cuv;
+  angle_derivatives(ld, w, r, sin_g, eu, gu1, gu2, cu1, cu2);
+  angle_derivatives(ld, w, r, sin_g, ev, gv1, gv2, cv1, cv2);
+  angle_mixed(ld, w, r, sin_g, eu, ev, guv, cuv);
+  const Real du = f.du, dv = f.dv;
+  const Real Gu = gu1 * du * deg, Gv = gv1 * dv * deg, Cu = cu1 * du * deg, Cv = cv1 * dv * deg;
+  const Real aGu = std::fabs(Gu), aGv = std::fabs(Gv), aCu = std::fabs(Cu), aCv = std::fabs(Cv);
+  const Real span_g = aGu + aGv, span_c = aCu + aCv;
+  const Real lo = g - Real(0.5) * span_g, hi = g + Real(0.5) * span_g;
+  const Real eps_g = deg * ((std::fabs(gu2) * du * du + std::fabs(gv2) * dv * dv) / Real(12) + Real(0.25) * std::fabs(guv) * du * dv);
+  const Real eps_c = deg * ((std::fabs(cu2) * du * du + std::fabs(cv2) * dv * dv) / Real(12) + Real(0.25) * std::fabs(cuv) * du * dv);
+  const Real lit_lo = l.tables.lit_lo, lit_hi = l.tables.lit_hi;
+  const Real node0 = g - tg * wg, node1 = node0 + wg, tie = Real(1e-4) * wg;
+  const bool hi_at1 = l.tables.jump_hi > 0 && std::fabs(node1 - lit_hi) < tie, hi_at0 = l.tables.jump_hi > 0 && std::fabs(node0 - lit_hi) < tie;
+  const bool lo_at0 = l.tables.jump_lo > 0 && std::fabs(node0 - lit_lo) < tie, lo_at1 = l.tables.jump_lo > 0 && std::fabs(node1 - lit_lo) < tie;
+  const bool valid = sin_raw > Real(1e-6) && lo > Real(0) && hi < Real(180) && Real(0.5) * span_g + eps_g < t[LG_CURV_MIN_STEP] &&
+                     (l.tables.n_c <= 2 || Real(0.5) * span_c + eps_c < t[LG_CURV_MIN_STEP + 1]) &&
+                     (lit || (g > lit_hi && hi_at0) || (g < lit_lo && lo_at1));
+  if (!lit && (hi < lit_lo || lo > lit_hi)) {
+    bound.screen = 0;
+    bound.modelled = true;
+    return Real(0);
+  }
+  bound.modelled = valid;
+  if (!valid) {
+    bound.screen *= gm;
+    return centre_i * geometric * mean;
+  }
+  const auto tex = [&](int dx, int dy) { return atlas_texel(*l.atlas, l.atlas_x + ic + dx, l.atlas_y + ig + dy); };
+  const float *t00 = tex(0, 0), *t10 = tex(1, 0), *t01 = tex(0, 1), *t11 = tex(1, 1);
+  const Real low = t00[0] + (Real(t10[0]) - t00[0]) * tc, high = t01[0] + (Real(t11[0]) - t01[0]) * tc;
+  const Real slope_g = (high - low) / wg;
+  const Real slope_c = ((Real(t10[0]) - t00[0]) * (Real(1) - tg) + (Real(t11[0]) - t01[0]) * tg) / wc;
+  const Real twist = ((Real(t11[0]) - t01[0]) - (Real(t10[0]) - t00[0])) / (wc * wg);
+  const Real kg0 = t00[1] + (Real(t10[1]) - t00[1]) * tc, kg1 = t01[1] + (Real(t11[1]) - t01[1]) * tc;
+  const Real kc0 = t00[2] + (Real(t01[2]) - t00[2]) * tg, kc1 = t10[2] + (Real(t11[2]) - t10[2]) * tg;
+  const Real z0 = tg * wg, z1 = (Real(1) - tg) * wg;
+  const Real shift_g = deg * (du * du * gu2 + dv * dv * gv2) / Real(24);
+  const Real shift_c = deg * (du * du * cu2 + dv * dv * cv2) / Real(24);
+  const Real pg0 = phi_signed(z0 + shift_g, aGu, aGv), pg1 = phi_signed(z1 - shift_g, aGu, aGv);
+  const Real pc0 = phi_signed(tc * wc + shift_c, aCu, aCv), pc1 = phi_signed((Real(1) - tc) * wc - shift_c, aCu, aCv);
+  Real mean_i, step = 0, step_z = 0;
+  const bool hi_step = lit ? hi_at1 : hi_at0;
+  const bool planar = std::fabs((hi_step ? lit_hi : lit_lo) - Real(90)) < Real(1e-4);
+  const Real az = std::fabs(eu.z) * du, bz = std::fabs(ev.z) * dv;
+  const Real beyond_plane = hi_step ? survival_signed(-ld.z, az, bz) : survival_signed(ld.z, az, bz);
+  Real part;
+  if (lit) {
+    mean_i = centre_i + slope_g * shift_g + slope_c * shift_c + twist * (Gu * Cu + Gv * Cv) / Real(12) + kg0 * pg0 + kg1 * pg1 +
+             kc0 * pc0 + kc1 * pc1;
+    if (hi_at1) step = high, step_z = z1 - shift_g;
+    if (lo_at0) step = low, step_z = z0 + shift_g;
+    part = planar ? beyond_plane : survival_signed(step_z, aGu, aGv);
+    mean_i -= step * part;
+  } else {
+    step = hi_at0 ? low : high;
+    step_z = hi_at0 ? z0 + shift_g : z1 - shift_g;
+    part = planar ? Real(1) - beyond_plane : survival_signed(step_z, aGu, aGv);
+    mean_i = step * part + (hi_at0 ? kg0 * pg0 : kg1 * pg1);
+  }
+  const Real cov =
+      lit ? Real(-0.25) * ((slope_g * Gu + slope_c * Cu) * d.dot(f.u) * du + (slope_g * Gv + slope_c * Cv) * d.dot(f.v) * dv) / r2
+          : Real(0);
+  const Real q = qu + qv;
+  const Real half_g = Real(0.5) * span_g + eps_g + std::fabs(shift_g), half_c = Real(0.5) * span_c + eps_c + std::fabs(shift_c);
+  const Real kinks_g = (z0 < half_g ? std::fabs(kg0) : Real(0)) + (z1 < half_g ? std::fabs(kg1) : Real(0));
+  const Real kinks_c = (tc * wc < half_c ? std::fabs(kc0) : Real(0)) + ((Real(1) - tc) * wc < half_c ? std::fabs(kc1) : Real(0));
+  const Real hi_g = std::max(aGu, aGv);
+  const Real step_left = !planar && std::fabs(step_z) < half_g ? std::fabs(step) * (hi_g > Real(0) ? std::min(eps_g / hi_g, Real(1)) : Real(1)) : Real(0);
+  const Real left = Real(0.5) * (kinks_g * eps_g + kinks_c * eps_c) + step_left +
+                    Real(1.5) * q *
+                        (std::fabs(kg0) * pg0 + std::fabs(kg1) * pg1 + std::fabs(kc0) * pc0 + std::fabs(kc1) * pc1 +
+                         std::fabs(step) * part) +
+                    q * (std::fabs(slope_g) * eps_g + std::fabs(slope_c) * eps_c);
+  bound.screen = gm * left;
+  return geometric * (mean * mean_i + cov);
 }
 
 // n_u x n_v sub-cells weighted by their exact solid angle: lg_subcell_illuminance.
@@ -128,15 +279,14 @@ template <class Real>
 Real adaptive_value(const LumView<Real>& l, const FaceView<Real>& f, const V3<Real>& corner, Real tol) {
   struct Part {
     Real x, y, w, h;
-    int level;
+    int level, budget;
   };
-  std::vector<Part> stack{{Real(0), Real(0), f.du, f.dv, 0}};
-  int evaluations = 0;
+  std::vector<Part> stack{{Real(0), Real(0), f.du, f.dv, 0, LG_REFINE_BUDGET}};
   Real sum = 0;
   while (!stack.empty()) {
     const Part p = stack.back();
     stack.pop_back();
-    ++evaluations;
+    const int parts = p.budget - 1;
     FaceView<Real> part = f;
     part.du = p.w;
     part.dv = p.h;
@@ -147,24 +297,26 @@ Real adaptive_value(const LumView<Real>& l, const FaceView<Real>& f, const V3<Re
     const Real s = std::max(p.w, p.h);
     CurvatureBound<Real> b;
     const Real value = far_value(l, part, centre, b);
-    if (is_near_field(s, r2)) {
+    const bool near = is_near_field(s, r2);
+    const Real along_u = b.kink_u + b.step_u, along_v = b.kink_v + b.step_v;
+    const int cut_u = near || along_u >= Real(0.3) * along_v ? 2 : 1;
+    const int cut_v = near || along_v >= Real(0.3) * along_u ? 2 : 1;
+    const bool exhausted = p.level >= LG_REFINE_DEPTH || parts < cut_u * cut_v;
+    if (near && (is_near_field(s, Real(16) * r2) || exhausted)) {
       const int n_geo = near_subcell_count(s, r2);
-      const int n_u = std::max(n_geo, refine_count(b.kink_u, b.step_u, Real(0.5) * tol));
-      const int n_v = std::max(n_geo, refine_count(b.kink_v, b.step_v, Real(0.5) * tol));
+      const int n_u = std::max(refine_count(b.kink_u, b.step_u, Real(0.5) * tol), n_geo);
+      const int n_v = std::max(refine_count(b.kink_v, b.step_v, Real(0.5) * tol), n_geo);
       sum += subcell_value(l, part, part_corner, n_u, n_v) * (p.w * p.h);
       continue;
     }
-    if (!(b.screen > tol) || p.level >= LG_REFINE_DEPTH ||
-        evaluations + static_cast<int>(stack.size()) >= LG_REFINE_BUDGET) {
+    if (!near && (!(b.screen > tol) || exhausted)) {
       sum += value * (p.w * p.h);
       continue;
     }
-    const Real along_u = b.kink_u + b.step_u, along_v = b.kink_v + b.step_v;
-    const int cut_u = along_u >= Real(0.3) * along_v ? 2 : 1;
-    const int cut_v = along_v >= Real(0.3) * along_u ? 2 : 1;
     const Real w = p.w / Real(cut_u), h = p.h / Real(cut_v);
     for (int j = 0; j < cut_v; ++j)
-      for (int i = 0; i < cut_u; ++i) stack.push_back({p.x + Real(i) * w, p.y + Real(j) * h, w, h, p.level + 1});
+      for (int i = 0; i < cut_u; ++i)
+        stack.push_back({p.x + Real(i) * w, p.y + Real(j) * h, w, h, p.level + 1, parts / (cut_u * cut_v)});
   }
   return sum / (f.du * f.dv);
 }
@@ -190,7 +342,7 @@ std::vector<Real> direct_pipeline(const std::vector<FaceView<Real>>& faces, cons
             err = std::numeric_limits<Real>::infinity();
           } else {
             e += l.scale * value;
-            err += l.scale * b.screen;
+            err += b.modelled ? l.scale * b.screen : std::numeric_limits<Real>::infinity();
           }
         }
         out.push_back(e);
@@ -245,6 +397,9 @@ template <class Real>
 void set_tables(LumView<Real>& view, const LidAtlas& atlas, int lid) {
   const lg_lid& L = atlas.lids[static_cast<std::size_t>(lid)];
   view.tables = {atlas.angles.data() + L.curv, L.n_c, L.n_gamma, L.g_lit_lo, L.g_lit_hi, L.jump_lo, L.jump_hi};
+  view.atlas = &atlas;
+  view.atlas_x = L.atlas_x;
+  view.atlas_y = L.atlas_y;
   view.c_axis = atlas.angles.data() + L.c_angles;
   view.g_axis = atlas.angles.data() + L.g_angles;
 }

@@ -208,16 +208,36 @@ LidAtlas build_lid_atlas(const std::vector<const Photometry*>& distributions, in
   }
   atlas.width = width;
   atlas.height = height;
-  atlas.texels.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 0.0f);
+  atlas.texels.assign(4 * static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 0.0f);
   for (std::size_t k = 0; k < distributions.size(); ++k) {
     const Photometry* p = distributions[k];
     const lg_lid& L = atlas.lids[k];
-    for (int ic = 0; ic < L.n_c; ++ic)
-      for (int ig = 0; ig < L.n_gamma; ++ig)
-        atlas.texels[static_cast<std::size_t>(L.atlas_y + ig) * static_cast<std::size_t>(width) +
-                     static_cast<std::size_t>(L.atlas_x + ic)] =
-            static_cast<float>(p->candela[static_cast<std::size_t>(ic) * static_cast<std::size_t>(L.n_gamma) +
-                                          static_cast<std::size_t>(ig)]);
+    const auto ng = static_cast<std::size_t>(L.n_gamma), nc = static_cast<std::size_t>(L.n_c);
+    std::size_t lit_lo = 0, lit_hi = ng - 1;
+    for (std::size_t j = 0; j < ng; ++j) {
+      if (p->gamma_deg[j] == p->measured_gamma_deg[0]) lit_lo = j;
+      if (p->gamma_deg[j] == p->measured_gamma_deg[1]) lit_hi = j;
+    }
+    // The model's intensity at the nodes: 0 outside the measured range.
+    const auto I = [&](std::size_t ic, std::size_t ig) { return ig < lit_lo || ig > lit_hi ? 0.0 : p->candela[ic * ng + ig]; };
+    const auto slope_g = [&](std::size_t ic, std::size_t j) {  // interval j..j+1, 0 across a range end
+      if (j < lit_lo || j + 1 > lit_hi) return 0.0;
+      return (I(ic, j + 1) - I(ic, j)) / (p->gamma_deg[j + 1] - p->gamma_deg[j]);
+    };
+    const auto slope_c = [&](std::size_t ic, std::size_t j) {
+      return (I(ic + 1, j) - I(ic, j)) / (p->c_deg[ic + 1] - p->c_deg[ic]);
+    };
+    for (std::size_t ic = 0; ic < nc; ++ic) {
+      for (std::size_t ig = 0; ig < ng; ++ig) {
+        float* t = atlas.texels.data() + 4 * ((static_cast<std::size_t>(L.atlas_y) + ig) * static_cast<std::size_t>(width) +
+                                              static_cast<std::size_t>(L.atlas_x) + ic);
+        t[0] = static_cast<float>(p->candela[ic * ng + ig]);
+        // Slope changes at the node (0 at the poles, where the far rule does not use them).
+        const std::size_t plane = ic % (nc - 1);
+        t[1] = ig == 0 || ig + 1 == ng ? 0.0f : static_cast<float>(slope_g(plane, ig) - slope_g(plane, ig - 1));
+        t[2] = nc <= 2 ? 0.0f : static_cast<float>(slope_c(plane, ig) - slope_c(plane == 0 ? nc - 2 : plane - 1, ig));
+      }
+    }
   }
   return atlas;
 }
@@ -248,10 +268,7 @@ float atlas_intensity(const LidAtlas& atlas, int lid, float c, float gamma) {
   float tc = 0.0f, tg = 0.0f;
   locate(ca, L.n_c, atlas.luts.data() + L.c_lut, L.c_lut_size, L.c_lut_scale, L.c_inv_step, c, ic, tc);
   locate(ga, L.n_gamma, atlas.luts.data() + L.g_lut, L.g_lut_size, L.g_lut_scale, L.g_inv_step, gamma, ig, tg);
-  auto at = [&](int x, int y) {
-    return atlas.texels[static_cast<std::size_t>(L.atlas_y + y) * static_cast<std::size_t>(atlas.width) +
-                        static_cast<std::size_t>(L.atlas_x + x)];
-  };
+  auto at = [&](int x, int y) { return atlas_texel(atlas, L.atlas_x + x, L.atlas_y + y)[0]; };
   const float i00 = at(ic, ig), i10 = at(ic + 1, ig), i01 = at(ic, ig + 1), i11 = at(ic + 1, ig + 1);
   const float low = i00 + (i10 - i00) * tc;
   const float high = i01 + (i11 - i01) * tc;

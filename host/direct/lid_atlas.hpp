@@ -15,7 +15,10 @@ namespace luxgrid::detail {
 struct LidAtlas {
   int width = 1;
   int height = 1;
-  std::vector<float> texels;  // width * height, texel (x, y) at y * width + x
+  /// 4 floats per texel, texel (x, y) at 4 * (y * width + x): the candela value, the signed
+  /// slope change in gamma at that node (cd/deg), the signed slope change in C (cd per degree
+  /// of C), 0 (kernels/photometric.h, lg_lid_texel).
+  std::vector<float> texels;
   std::vector<float> angles;  // all C and gamma angle lists (degrees)
   std::vector<cl_int> luts;   // all lookup tables
   std::vector<lg_lid> lids;   // one per distribution, in input order
@@ -36,5 +39,10 @@ LidAtlas build_lid_atlas(const std::vector<const Photometry*>& distributions, in
 /// The kernel's lookup (kernels/photometric.h, lg_intensity after the angles) in the same float
 /// arithmetic: I(c, gamma) of distribution `lid`, c in [0, 360], gamma in [0, 180] degrees.
 float atlas_intensity(const LidAtlas& atlas, int lid, float c_deg, float gamma_deg);
+
+/// Texel (x, y) of the atlas: {I, gamma kink, C kink, 0}.
+inline const float* atlas_texel(const LidAtlas& atlas, int x, int y) {
+  return atlas.texels.data() + 4 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(atlas.width) + static_cast<std::size_t>(x));
+}
 
 }  // namespace luxgrid::detail
