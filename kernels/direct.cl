@@ -157,10 +157,37 @@ LG_INLINE float lg_survival(float z, float a, float b) {
   return 0.5f - z / hi;
 }
 
+/* E[((Y - z)+)^2] for the same Y and z >= 0 (twice the integral of lg_phi beyond z). */
+LG_INLINE float lg_psi(float z, float a, float b) {
+  const float hi = fmax(a, b), lo = fmin(a, b);
+  const float c1 = 0.5f * (hi - lo), c2 = 0.5f * (hi + lo);
+  if (!(hi > 0.0f) || z >= c2) return 0.0f;
+  if (z > c1) {
+    const float m = c2 - z;
+    return m * m * m * m / (12.0f * hi * lo);
+  }
+  return 0.5f * (c1 - z) * (c1 - z) - (2.0f * c1 * c1 * c1 / 3.0f - c1 * c1 * z + z * z * z / 3.0f) / hi +
+         lo * lo * (c1 - z) / (3.0f * hi) + lo * lo * lo / (12.0f * hi);
+}
+
 /* lg_phi and lg_survival for a signed distance (a node on the near side of the centre). */
 LG_INLINE float lg_phi_signed(float z, float a, float b) { return z >= 0.0f ? lg_phi(z, a, b) : lg_phi(-z, a, b) - z; }
 LG_INLINE float lg_survival_signed(float z, float a, float b) {
   return z >= 0.0f ? lg_survival(z, a, b) : 1.0f - lg_survival(-z, a, b);
+}
+/* E[(Y - z)+ Y] and E[1{Y > z} Y] for a signed z: the first moments that carry a kink's and a
+ * step's covariance with anything linear across the cell. */
+LG_INLINE float lg_ramp_moment(float z, float a, float b) {
+  const float psi = z >= 0.0f ? lg_psi(z, a, b) : (a * a + b * b) / 12.0f + z * z - lg_psi(-z, a, b);
+  return psi + z * lg_phi_signed(z, a, b);
+}
+LG_INLINE float lg_step_moment(float z, float a, float b) {
+  return lg_phi_signed(z, a, b) + z * lg_survival_signed(z, a, b);
+}
+/* Regression slope of m = ma X + mb Y on l = la X + lb Y (X, Y uniform on [-1/2, 1/2]). */
+LG_INLINE float lg_regression(float ma, float mb, float la, float lb) {
+  const float v = la * la + lb * lb;
+  return v > 0.0f ? (ma * la + mb * lb) / v : 0.0f;
 }
 
 /* Mixed second derivative of gamma and C (radians per square metre) along the unit axes eu, ev
@@ -311,13 +338,33 @@ LG_INLINE float lg_far_illuminance(LG_LUM_SPACE const lg_luminaire* lum, lg_lid 
     part = planar ? 1.0f - beyond_plane : lg_survival_signed(step_z, aGu, aGv);
     mean_i = step * part + (hi_at0 ? kg0 * pg0 : kg1 * pg1);
   }
-  /* Covariance of I with the geometric factor h / r^3, whose derivative along e is -3 (d.e) / r^2. */
-  const float cov = lit ? -0.25f * ((slope_g * Gu + slope_c * Cu) * dot(d, u) * du +
-                                    (slope_g * Gv + slope_c * Cv) * dot(d, v) * dv) * inv_r * inv_r
-                        : 0.0f;
+  /* Covariance of I with the geometric factor h / r^3, whose relative change across the cell is
+   * m = mu X + mv Y with mu = -3 (d.u) du / r^2: the slopes' part exactly, each kink's and the
+   * step's by regressing m on that angle's linear part. */
+  const float mu = -3.0f * dot(d, u) * du * inv_r * inv_r, mv = -3.0f * dot(d, v) * dv * inv_r * inv_r;
+  const float k_g = lg_regression(mu, mv, Gu, Gv), k_c = lg_regression(mu, mv, Cu, Cv);
+  float cov = (1.0f / 12.0f) * ((slope_g * Gu + slope_c * Cu) * mu + (slope_g * Gv + slope_c * Cv) * mv);
+  const float rg0 = lg_ramp_moment(z0 + shift_g, aGu, aGv), rg1 = lg_ramp_moment(z1 - shift_g, aGu, aGv);
+  if (lit) {
+    cov += k_g * (kg1 * rg1 - kg0 * rg0) +
+           k_c * (kc1 * lg_ramp_moment((1.0f - tc) * wc - shift_c, aCu, aCv) - kc0 * lg_ramp_moment(tc * wc + shift_c, aCu, aCv));
+  } else {
+    cov = hi_at0 ? -k_g * kg0 * rg0 : k_g * kg1 * rg1;
+  }
+  /* The step's region (the part `part` measures) lies above the centre (+1) or below (-1). */
+  float region;
+  if (planar) {
+    const float k_p = lg_regression(mu, mv, eu.z * du, ev.z * dv);
+    const float beyond = hi_step ? k_p * lg_step_moment(-ld.z, az, bz) : -k_p * lg_step_moment(ld.z, az, bz);
+    region = lit ? beyond : -beyond;
+  } else {
+    const float side = lit ? (hi_at1 ? 1.0f : -1.0f) : (hi_at0 ? -1.0f : 1.0f);
+    region = side * k_g * lg_step_moment(step_z, aGu, aGv);
+  }
+  cov += (lit ? -step : step) * region;
   /* What is left: the map's departure from its second-order model moves each kink and step by
-   * up to eps, the kinks and the step correlate with the geometric factor, and the slopes meet
-   * the map's higher orders. */
+   * up to eps, the kinks' and the step's covariance with the geometric factor beyond its
+   * regression, and the slopes against the map's higher orders. */
   const float q = qu + qv;
   const float half_g = 0.5f * span_g + eps_g + fabs(shift_g), half_c = 0.5f * span_c + eps_c + fabs(shift_c);
   const float kinks_g = (z0 < half_g ? fabs(kg0) : 0.0f) + (z1 < half_g ? fabs(kg1) : 0.0f);
@@ -325,9 +372,16 @@ LG_INLINE float lg_far_illuminance(LG_LUM_SPACE const lg_luminaire* lum, lg_lid 
   const float hi_g = fmax(aGu, aGv);
   const float step_left = !planar && fabs(step_z) < half_g ? fabs(step) * (hi_g > 0.0f ? fmin(eps_g / hi_g, 1.0f) : 1.0f)
                                                            : 0.0f;
-  const float left = 0.5f * (kinks_g * eps_g + kinks_c * eps_c) + step_left +
-                     1.5f * q * (fabs(kg0) * pg0 + fabs(kg1) * pg1 + fabs(kc0) * pc0 + fabs(kc1) * pc1 + fabs(step) * part) +
-                     q * (fabs(slope_g) * eps_g + fabs(slope_c) * eps_c);
+  /* A kink moved by the map's zero-mean second-order part dev changes the mean by the
+   * covariance of dev with the part beyond the kink: at most 0.008 gamma_uu du^2 for a pure
+   * square term (largest at 0.29 of the cell from the centre), and nothing for a cross term
+   * along an axis; 0.02 of the second derivatives keeps a margin. The slopes meet only the
+   * map's fourth order (the odd orders cancel over the cell), a further factor q. */
+  const float curv_g = LG_RAD_TO_DEG * (fabs(gu2) * du * du + fabs(gv2) * dv * dv + fabs(guv) * du * dv);
+  const float curv_c = LG_RAD_TO_DEG * (fabs(cu2) * du * du + fabs(cv2) * dv * dv + fabs(cuv) * du * dv);
+  const float left = 0.02f * (kinks_g * curv_g + kinks_c * curv_c) + step_left +
+                     0.25f * q * (fabs(kg0) * pg0 + fabs(kg1) * pg1 + fabs(kc0) * pc0 + fabs(kc1) * pc1 + fabs(step) * part) +
+                     q * q * (fabs(slope_g) * eps_g + fabs(slope_c) * eps_c);
   *screen = gm * left;
   return geometric * (mean * mean_i + cov);
 }
@@ -516,6 +570,27 @@ LG_INLINE float8 lg_survival_signed8(float8 z, float8 a, float8 b) {
   return select(1.0f - lg_survival8(-z, a, b), lg_survival8(z, a, b), z >= 0.0f);
 }
 
+LG_INLINE float8 lg_psi8(float8 z, float8 a, float8 b) {
+  const float8 hi = fmax(a, b), lo = fmin(a, b);
+  const float8 c1 = 0.5f * (hi - lo), c2 = 0.5f * (hi + lo);
+  const float8 m = c2 - z;
+  const float8 tail = m * m * m * m / (12.0f * hi * lo);
+  const float8 body = 0.5f * (c1 - z) * (c1 - z) - (2.0f * c1 * c1 * c1 / 3.0f - c1 * c1 * z + z * z * z / 3.0f) / hi +
+                      lo * lo * (c1 - z) / (3.0f * hi) + lo * lo * lo / (12.0f * hi);
+  return select(select(body, tail, z > c1), (float8)(0.0f), (hi <= 0.0f) | (z >= c2));
+}
+LG_INLINE float8 lg_ramp_moment8(float8 z, float8 a, float8 b) {
+  const float8 psi = select((a * a + b * b) * (1.0f / 12.0f) + z * z - lg_psi8(-z, a, b), lg_psi8(z, a, b), z >= 0.0f);
+  return psi + z * lg_phi_signed8(z, a, b);
+}
+LG_INLINE float8 lg_step_moment8(float8 z, float8 a, float8 b) {
+  return lg_phi_signed8(z, a, b) + z * lg_survival_signed8(z, a, b);
+}
+LG_INLINE float8 lg_regression8(float8 ma, float8 mb, float8 la, float8 lb) {
+  const float8 v = la * la + lb * lb;
+  return select((float8)(0.0f), (ma * la + mb * lb) / v, v > 0.0f);
+}
+
 /* lg_angle_mixed, lane by lane. */
 LG_INLINE void lg_angle_mixed8(float8 lx, float8 ly, float8 lz, float8 r, float8 inv_r, float8 sin_g, float3 eu, float3 ev,
                                float8* guv, float8* cuv) {
@@ -659,10 +734,18 @@ __kernel void lg_direct_far8(__constant const lg_face* faces, LG_LUM_SPACE const
     const float8 beyond_plane = select(lg_survival_signed8(lz, az, bz), lg_survival_signed8(-lz, az, bz), hi_step);
     const float8 surv = select(lg_survival_signed8(step_z, aGu, aGv), select(1.0f - beyond_plane, beyond_plane, lit), planar);
     const float8 mean_i = select(step_out * surv + select(kg1 * pg1, kg0 * pg0, hi_at0), lit_mean - step_in * surv, lit);
-    const float8 cov = select((float8)(0.0f),
-                              -0.25f * ((slope_g * Gu + slope_c * Cu) * a * F.du + (slope_g * Gv + slope_c * Cv) * b * F.dv) *
-                                  inv_r * inv_r,
-                              lit);
+    const float8 mu = -3.0f * a * F.du * inv_r * inv_r, mv = -3.0f * b * F.dv * inv_r * inv_r;
+    const float8 k_g = lg_regression8(mu, mv, Gu, Gv), k_c = lg_regression8(mu, mv, Cu, Cv);
+    const float8 rg0 = lg_ramp_moment8(z0 + shift_g, aGu, aGv), rg1 = lg_ramp_moment8(z1 - shift_g, aGu, aGv);
+    const float8 lit_cov = (1.0f / 12.0f) * ((slope_g * Gu + slope_c * Cu) * mu + (slope_g * Gv + slope_c * Cv) * mv) +
+                           k_g * (kg1 * rg1 - kg0 * rg0) +
+                           k_c * (kc1 * lg_ramp_moment8((1.0f - tc) * wc - shift_c, aCu, aCv) -
+                                  kc0 * lg_ramp_moment8(tc * wc + shift_c, aCu, aCv));
+    const float8 k_p = lg_regression8(mu, mv, (float8)(eu.z * F.du), (float8)(ev.z * F.dv));
+    const float8 beyond_m = select(-k_p * lg_step_moment8(lz, az, bz), k_p * lg_step_moment8(-lz, az, bz), hi_step);
+    const float8 side = select(select((float8)(1.0f), (float8)(-1.0f), hi_at0), select((float8)(-1.0f), (float8)(1.0f), hi_at1), lit);
+    const float8 region = select(side * k_g * lg_step_moment8(step_z, aGu, aGv), select(-beyond_m, beyond_m, lit), planar);
+    const float8 cov = select(select(k_g * kg1 * rg1, -k_g * kg0 * rg0, hi_at0), lit_cov, lit) + select(step, -step, lit) * region;
     const float8 q = (F.du + F.dv) * inv_r;
     const float8 half_g = 0.5f * span_g + eps_g + fabs(shift_g), half_c = 0.5f * span_c + eps_c + fabs(shift_c);
     const float8 kinks_g = select((float8)(0.0f), fabs(kg0), z0 < half_g) + select((float8)(0.0f), fabs(kg1), z1 < half_g);
@@ -671,9 +754,11 @@ __kernel void lg_direct_far8(__constant const lg_face* faces, LG_LUM_SPACE const
     const float8 hi_g = fmax(aGu, aGv);
     const float8 step_left = select((float8)(0.0f), fabs(step) * select((float8)(1.0f), fmin(eps_g / hi_g, 1.0f), hi_g > 0.0f),
                                     (fabs(step_z) < half_g) & ~planar);
-    const float8 left = 0.5f * (kinks_g * eps_g + kinks_c * eps_c) + step_left +
-                        1.5f * q * (fabs(kg0) * pg0 + fabs(kg1) * pg1 + fabs(kc0) * pc0 + fabs(kc1) * pc1 + fabs(step) * surv) +
-                        q * (fabs(slope_g) * eps_g + fabs(slope_c) * eps_c);
+    const float8 curv_g = LG_RAD_TO_DEG * (fabs(gu2) * dudu + fabs(gv2) * dvdv + fabs(guv) * dudv);
+    const float8 curv_c = LG_RAD_TO_DEG * (fabs(cu2) * dudu + fabs(cv2) * dvdv + fabs(cuv) * dudv);
+    const float8 left = 0.02f * (kinks_g * curv_g + kinks_c * curv_c) + step_left +
+                        0.25f * q * (fabs(kg0) * pg0 + fabs(kg1) * pg1 + fabs(kc0) * pc0 + fabs(kc1) * pc1 + fabs(step) * surv) +
+                        q * q * (fabs(slope_g) * eps_g + fabs(slope_c) * eps_c);
     const float8 value = select(select(centre_i * geometric * mean, geometric * (mean * mean_i + cov), holds), (float8)(0.0f), dark);
     const float8 bound = select(select((float8)(INFINITY), fabs(geometric * mean) * left, holds), (float8)(0.0f), dark);
     const int8 near = r2 <= near_r2;

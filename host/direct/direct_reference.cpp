@@ -94,10 +94,37 @@ Real survival(Real z, Real a, Real b) {
   return Real(0.5) - z / hi;
 }
 
+// E[((Y - z)+)^2] (lg_psi).
+template <class Real>
+Real psi(Real z, Real a, Real b) {
+  const Real hi = std::max(a, b), lo = std::min(a, b);
+  const Real c1 = Real(0.5) * (hi - lo), c2 = Real(0.5) * (hi + lo);
+  if (!(hi > Real(0)) || z >= c2) return Real(0);
+  if (z > c1) {
+    const Real m = c2 - z;
+    return m * m * m * m / (Real(12) * hi * lo);
+  }
+  return Real(0.5) * (c1 - z) * (c1 - z) - (Real(2) * c1 * c1 * c1 / Real(3) - c1 * c1 * z + z * z * z / Real(3)) / hi +
+         lo * lo * (c1 - z) / (Real(3) * hi) + lo * lo * lo / (Real(12) * hi);
+}
+
 template <class Real>
 Real phi_signed(Real z, Real a, Real b) { return z >= Real(0) ? phi(z, a, b) : phi(-z, a, b) - z; }
 template <class Real>
 Real survival_signed(Real z, Real a, Real b) { return z >= Real(0) ? survival(z, a, b) : Real(1) - survival(-z, a, b); }
+// lg_ramp_moment, lg_step_moment, lg_regression.
+template <class Real>
+Real ramp_moment(Real z, Real a, Real b) {
+  const Real p = z >= Real(0) ? psi(z, a, b) : (a * a + b * b) / Real(12) + z * z - psi(-z, a, b);
+  return p + z * phi_signed(z, a, b);
+}
+template <class Real>
+Real step_moment(Real z, Real a, Real b) { return phi_signed(z, a, b) + z * survival_signed(z, a, b); }
+template <class Real>
+Real regression(Real ma, Real mb, Real la, Real lb) {
+  const Real v = la * la + lb * lb;
+  return v > Real(0) ? (ma * la + mb * lb) / v : Real(0);
+}
 
 // Mixed derivatives of gamma and C along eu, ev (lg_angle_mixed).
 template <class Real>
@@ -236,20 +263,39 @@ Real far_value(const LumView<Real>& l, const FaceView<Real>& f, const V3<Real>& 
     part = planar ? Real(1) - beyond_plane : survival_signed(step_z, aGu, aGv);
     mean_i = step * part + (hi_at0 ? kg0 * pg0 : kg1 * pg1);
   }
-  const Real cov =
-      lit ? Real(-0.25) * ((slope_g * Gu + slope_c * Cu) * d.dot(f.u) * du + (slope_g * Gv + slope_c * Cv) * d.dot(f.v) * dv) / r2
-          : Real(0);
+  const Real mu = Real(-3) * d.dot(f.u) * du / r2, mv = Real(-3) * d.dot(f.v) * dv / r2;
+  const Real k_g = regression(mu, mv, Gu, Gv), k_c = regression(mu, mv, Cu, Cv);
+  Real cov = ((slope_g * Gu + slope_c * Cu) * mu + (slope_g * Gv + slope_c * Cv) * mv) / Real(12);
+  const Real rg0 = ramp_moment(z0 + shift_g, aGu, aGv), rg1 = ramp_moment(z1 - shift_g, aGu, aGv);
+  if (lit) {
+    cov += k_g * (kg1 * rg1 - kg0 * rg0) +
+           k_c * (kc1 * ramp_moment((Real(1) - tc) * wc - shift_c, aCu, aCv) - kc0 * ramp_moment(tc * wc + shift_c, aCu, aCv));
+  } else {
+    cov = hi_at0 ? -k_g * kg0 * rg0 : k_g * kg1 * rg1;
+  }
+  Real region;
+  if (planar) {
+    const Real k_p = regression(mu, mv, Real(eu.z) * du, Real(ev.z) * dv);
+    const Real beyond = hi_step ? k_p * step_moment(-ld.z, az, bz) : -k_p * step_moment(ld.z, az, bz);
+    region = lit ? beyond : -beyond;
+  } else {
+    const Real side = lit ? (hi_at1 ? Real(1) : Real(-1)) : (hi_at0 ? Real(-1) : Real(1));
+    region = side * k_g * step_moment(step_z, aGu, aGv);
+  }
+  cov += (lit ? -step : step) * region;
   const Real q = qu + qv;
   const Real half_g = Real(0.5) * span_g + eps_g + std::fabs(shift_g), half_c = Real(0.5) * span_c + eps_c + std::fabs(shift_c);
   const Real kinks_g = (z0 < half_g ? std::fabs(kg0) : Real(0)) + (z1 < half_g ? std::fabs(kg1) : Real(0));
   const Real kinks_c = (tc * wc < half_c ? std::fabs(kc0) : Real(0)) + ((Real(1) - tc) * wc < half_c ? std::fabs(kc1) : Real(0));
   const Real hi_g = std::max(aGu, aGv);
   const Real step_left = !planar && std::fabs(step_z) < half_g ? std::fabs(step) * (hi_g > Real(0) ? std::min(eps_g / hi_g, Real(1)) : Real(1)) : Real(0);
-  const Real left = Real(0.5) * (kinks_g * eps_g + kinks_c * eps_c) + step_left +
-                    Real(1.5) * q *
+  const Real curv_g = deg * (std::fabs(gu2) * du * du + std::fabs(gv2) * dv * dv + std::fabs(guv) * du * dv);
+  const Real curv_c = deg * (std::fabs(cu2) * du * du + std::fabs(cv2) * dv * dv + std::fabs(cuv) * du * dv);
+  const Real left = Real(0.02) * (kinks_g * curv_g + kinks_c * curv_c) + step_left +
+                    Real(0.25) * q *
                         (std::fabs(kg0) * pg0 + std::fabs(kg1) * pg1 + std::fabs(kc0) * pc0 + std::fabs(kc1) * pc1 +
                          std::fabs(step) * part) +
-                    q * (std::fabs(slope_g) * eps_g + std::fabs(slope_c) * eps_c);
+                    q * q * (std::fabs(slope_g) * eps_g + std::fabs(slope_c) * eps_c);
   bound.screen = gm * left;
   return geometric * (mean * mean_i + cov);
 }
