@@ -52,7 +52,8 @@ int run_bench_command(const BenchOptions& opt) {
   const Vec3 r0 = scene.luminaires.front().rotation_deg;
 
   std::map<std::string, std::vector<double>> stages;
-  std::vector<double> totals;
+  std::vector<double> totals, refine_ms;
+  std::size_t refined_texels = 0;
   for (int i = 0; i < opt.warmup + opt.repeat; ++i) {
     Vec3 p = p0;
     p[0] += (i % 2) ? 0.001 : 0.0;
@@ -65,6 +66,8 @@ int run_bench_command(const BenchOptions& opt) {
     const auto& t = r.timing;
     stages["upload"].push_back(t.upload_ms);
     stages["direct_kernel"].push_back(t.direct_kernel_ms);
+    refine_ms.push_back(t.direct_refine_ms);
+    refined_texels = t.refined_texels;
     stages["reduction"].push_back(t.reduction_ms);
     stages["sensors"].push_back(t.sensors_ms);
     stages["readback"].push_back(t.readback_ms);
@@ -108,6 +111,8 @@ int run_bench_command(const BenchOptions& opt) {
     for (const auto& [name, values] : stages) stage_medians[name] = median(values);
     o["stages"] = stage_medians;
     o["evaluations_per_s"] = evals_per_s;
+    o["direct_refine_ms"] = median(refine_ms);
+    o["refined_texels"] = refined_texels;
     o["setup_ms"] = setup_ms;
     o["kernel_build_ms"] = build.milliseconds;
     o["kernel_from_cache"] = build.from_cache;
@@ -130,6 +135,8 @@ int run_bench_command(const BenchOptions& opt) {
     std::printf("    %-14s median %8.3f ms  min %8.3f  max %8.3f\n", name.c_str(), median(values), v.front(), v.back());
   }
   std::printf("  direct kernel: %.1f M luminaire-texel evaluations per second\n", evals_per_s * 1e-6);
+  std::printf("  of which %.3f ms (median) recompute %zu texels with sub-cells (near a source or a curved table)\n",
+              median(refine_ms), refined_texels);
   std::printf("  engine setup %.0f ms (kernels %s in %.0f ms)\n", setup_ms, build.from_cache ? "from cache" : "compiled",
               build.milliseconds);
   if (have_scalar) {

@@ -318,7 +318,9 @@ void DirectEngine::run(DirectRun& out, bool read_texels) {
       }
     }
     out.upload_ms = (upload() ? event_ms(upload) : 0.0) + event_ms(reset);
-    out.kernel_ms = event_ms(far) + event_ms(face_max) + event_ms(select) + (refine() ? event_ms(refine) : 0.0);
+    out.refine_ms = refine() ? event_ms(refine) : 0.0;
+    out.refined_texels = refined_count_;
+    out.kernel_ms = event_ms(far) + event_ms(face_max) + event_ms(select) + out.refine_ms;
     out.reduction_ms = event_ms(flux) + event_ms(reduce);
     out.sensors_ms = sensors() ? event_ms(sensors) : 0.0;
     out.readback_ms = event_ms(read_flux) + (read_texels ? event_ms(read_texels_ev) : 0.0) +

@@ -33,6 +33,8 @@ struct DirectRun {
   std::array<double, LG_FLUX_CHANNELS> channel_flux_lm{};  ///< initial lumens
   std::vector<float> sensor_lux;
   double upload_ms = 0, kernel_ms = 0, reduction_ms = 0, sensors_ms = 0, readback_ms = 0;
+  double refine_ms = 0;            ///< part of kernel_ms
+  std::size_t refined_texels = 0;  ///< texels lg_direct_refine recomputed
 };
 
 /// Overrides of the device-quirk choices (host/device_quirks.hpp), so that tests can run every

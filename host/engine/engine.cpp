@@ -201,6 +201,8 @@ struct Engine::Impl {
 
     res.timing.upload_ms = last_run.upload_ms;
     res.timing.direct_kernel_ms = last_run.kernel_ms;
+    res.timing.direct_refine_ms = last_run.refine_ms;
+    res.timing.refined_texels = last_run.refined_texels;
     res.timing.reduction_ms = last_run.reduction_ms;
     res.timing.sensors_ms = last_run.sensors_ms;
     res.timing.readback_ms = last_run.readback_ms;

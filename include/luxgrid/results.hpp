@@ -9,6 +9,7 @@
 #include <luxgrid/surfaces.hpp>
 
 #include <array>
+#include <cstddef>
 #include <map>
 #include <string>
 #include <vector>
@@ -85,6 +86,8 @@ struct StageTimings {
   double solve_ms = 0.0;
   double indirect_ms = 0.0;  ///< radiosity gather (0 in basic mode)
   double total_ms = 0.0;
+  double direct_refine_ms = 0.0;   ///< part of direct_kernel_ms: the texels recomputed with sub-cells
+  std::size_t refined_texels = 0;  ///< how many texels that was (near a source, or where the table curves)
 };
 
 /// One luminaire of the scene as computed (summary.json "luminaires.items").
