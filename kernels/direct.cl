@@ -547,77 +547,95 @@ LG_INLINE float8 lg_gather8(__global const float* t, int8 index) {
   return vload8(0, out);
 }
 
-LG_INLINE float8 lg_phi8(float8 z, float8 a, float8 b) {
-  const float8 hi = fmax(a, b), lo = fmin(a, b);
-  const float8 c1 = 0.5f * (hi - lo), c2 = 0.5f * (hi + lo);
-  const float8 m = c2 - z;
-  const float8 tail = m * m * m / (6.0f * hi * lo);
-  const float8 body = 0.5f * (c1 - z) - (c1 * c1 - z * z) / (2.0f * hi) + lo * lo / (6.0f * hi);
-  return select(select(body, tail, z > c1), (float8)(0.0f), (hi <= 0.0f) | (z >= c2));
+/* The vector kernel evaluates many moments of the same trapezoidal Y (lg_phi and friends): its
+ * constants and reciprocals are taken once per lane and luminaire, and each signed moment is
+ * one evaluation at |z| (the formulas are those of lg_phi, lg_survival and lg_psi). */
+typedef struct {
+  float8 hi, lo, c1, c2, inv_hi, inv_hilo, var, empty;
+} lg_trap8;
+
+LG_INLINE lg_trap8 lg_trap8_of(float8 a, float8 b) {
+  lg_trap8 T;
+  T.hi = fmax(a, b);
+  T.lo = fmin(a, b);
+  T.c1 = 0.5f * (T.hi - T.lo);
+  T.c2 = 0.5f * (T.hi + T.lo);
+  T.inv_hi = 1.0f / T.hi;
+  T.inv_hilo = T.inv_hi / T.lo; /* infinite when lo = 0: then only used where z >= c2 */
+  T.var = (a * a + b * b) * (1.0f / 12.0f);
+  T.empty = select((float8)(0.0f), (float8)(1.0f), T.hi <= 0.0f);
+  return T;
 }
 
-LG_INLINE float8 lg_survival8(float8 z, float8 a, float8 b) {
-  const float8 hi = fmax(a, b), lo = fmin(a, b);
-  const float8 c1 = 0.5f * (hi - lo), c2 = 0.5f * (hi + lo);
-  const float8 m = c2 - z;
-  return select(select(0.5f - z / hi, m * m / (2.0f * hi * lo), z > c1), (float8)(0.0f), (hi <= 0.0f) | (z >= c2));
+/* phi, survival and psi at z >= 0. */
+LG_INLINE void lg_trap8_moments(lg_trap8 T, float8 z, float8* phi, float8* surv, float8* psi) {
+  const float8 m = T.c2 - z, m2 = m * m;
+  const float8 c1z = T.c1 - z;
+  const int8 none = (T.empty > 0.0f) | (z >= T.c2), tail = z > T.c1;
+  const float8 lo2 = T.lo * T.lo;
+  *phi = select(select(0.5f * c1z - 0.5f * (T.c1 * T.c1 - z * z) * T.inv_hi + (1.0f / 6.0f) * lo2 * T.inv_hi,
+                       (1.0f / 6.0f) * m2 * m * T.inv_hilo, tail),
+                (float8)(0.0f), none);
+  *surv = select(select(0.5f - z * T.inv_hi, 0.5f * m2 * T.inv_hilo, tail), (float8)(0.0f), none);
+  *psi = select(select(0.5f * c1z * c1z - ((2.0f / 3.0f) * T.c1 * T.c1 * T.c1 - T.c1 * T.c1 * z + (1.0f / 3.0f) * z * z * z) * T.inv_hi +
+                           (1.0f / 3.0f) * lo2 * c1z * T.inv_hi + (1.0f / 12.0f) * lo2 * T.lo * T.inv_hi,
+                       (1.0f / 12.0f) * m2 * m2 * T.inv_hilo, tail),
+                (float8)(0.0f), none);
 }
 
-LG_INLINE float8 lg_phi_signed8(float8 z, float8 a, float8 b) {
-  return select(lg_phi8(-z, a, b) - z, lg_phi8(z, a, b), z >= 0.0f);
+/* Signed moments: lg_phi_signed, lg_survival_signed, lg_ramp_moment, lg_step_moment. */
+LG_INLINE float8 lg_trap8_phi(lg_trap8 T, float8 z) {
+  float8 phi, surv, psi;
+  lg_trap8_moments(T, fabs(z), &phi, &surv, &psi);
+  return phi + fmax(-z, 0.0f);
 }
-LG_INLINE float8 lg_survival_signed8(float8 z, float8 a, float8 b) {
-  return select(1.0f - lg_survival8(-z, a, b), lg_survival8(z, a, b), z >= 0.0f);
+LG_INLINE float8 lg_trap8_survival(lg_trap8 T, float8 z) {
+  float8 phi, surv, psi;
+  lg_trap8_moments(T, fabs(z), &phi, &surv, &psi);
+  return select(1.0f - surv, surv, z >= 0.0f);
 }
-
-LG_INLINE float8 lg_psi8(float8 z, float8 a, float8 b) {
-  const float8 hi = fmax(a, b), lo = fmin(a, b);
-  const float8 c1 = 0.5f * (hi - lo), c2 = 0.5f * (hi + lo);
-  const float8 m = c2 - z;
-  const float8 tail = m * m * m * m / (12.0f * hi * lo);
-  const float8 body = 0.5f * (c1 - z) * (c1 - z) - (2.0f * c1 * c1 * c1 / 3.0f - c1 * c1 * z + z * z * z / 3.0f) / hi +
-                      lo * lo * (c1 - z) / (3.0f * hi) + lo * lo * lo / (12.0f * hi);
-  return select(select(body, tail, z > c1), (float8)(0.0f), (hi <= 0.0f) | (z >= c2));
+LG_INLINE float8 lg_trap8_ramp(lg_trap8 T, float8 z) {
+  float8 phi, surv, psi;
+  lg_trap8_moments(T, fabs(z), &phi, &surv, &psi);
+  const float8 psi_s = select(T.var + z * z - psi, psi, z >= 0.0f);
+  return psi_s + z * (phi + fmax(-z, 0.0f));
 }
-LG_INLINE float8 lg_ramp_moment8(float8 z, float8 a, float8 b) {
-  const float8 psi = select((a * a + b * b) * (1.0f / 12.0f) + z * z - lg_psi8(-z, a, b), lg_psi8(z, a, b), z >= 0.0f);
-  return psi + z * lg_phi_signed8(z, a, b);
-}
-LG_INLINE float8 lg_step_moment8(float8 z, float8 a, float8 b) {
-  return lg_phi_signed8(z, a, b) + z * lg_survival_signed8(z, a, b);
+LG_INLINE float8 lg_trap8_step(lg_trap8 T, float8 z) {
+  float8 phi, surv, psi;
+  lg_trap8_moments(T, fabs(z), &phi, &surv, &psi);
+  return phi + fmax(-z, 0.0f) + z * select(1.0f - surv, surv, z >= 0.0f);
 }
 LG_INLINE float8 lg_regression8(float8 ma, float8 mb, float8 la, float8 lb) {
   const float8 v = la * la + lb * lb;
   return select((float8)(0.0f), (ma * la + mb * lb) / v, v > 0.0f);
 }
 
-/* lg_angle_mixed, lane by lane. */
-LG_INLINE void lg_angle_mixed8(float8 lx, float8 ly, float8 lz, float8 r, float8 inv_r, float8 sin_g, float3 eu, float3 ev,
-                               float8* guv, float8* cuv) {
+/* lg_angle_derivatives for both axes and lg_angle_mixed, lane by lane (ld = (lx, ly, lz); eu, ev
+ * uniform), with the reciprocals taken once. */
+LG_INLINE void lg_angle_derivatives8(float8 lx, float8 ly, float8 lz, float8 inv_r, float8 sin_g, float3 eu, float3 ev,
+                                     float8* gu1, float8* gu2, float8* cu1, float8* cu2, float8* gv1, float8* gv2,
+                                     float8* cv1, float8* cv2, float8* guv, float8* cuv) {
+  const float8 inv_r2 = inv_r * inv_r, inv_r3 = inv_r2 * inv_r;
+  const float8 inv_s = 1.0f / sin_g, wz = lz * inv_r;
+  const float8 inv_s3 = inv_s * inv_s * inv_s;
+  const float8 inv_rho2 = 1.0f / (lx * lx + ly * ly);
   const float8 du = lx * eu.x + ly * eu.y + lz * eu.z, dv = lx * ev.x + ly * ev.y + lz * ev.z;
-  const float8 inv_r3 = inv_r * inv_r * inv_r;
   const float8 fu = -eu.z * inv_r + lz * du * inv_r3, fv = -ev.z * inv_r + lz * dv * inv_r3;
-  const float8 fuv = (eu.z * dv + ev.z * du - 3.0f * lz * du * dv * inv_r * inv_r) * inv_r3;
-  *guv = -fuv / sin_g + fu * fv * (lz * inv_r) / (sin_g * sin_g * sin_g);
-  const float8 rho2 = lx * lx + ly * ly;
-  const float8 cru = lx * eu.y - ly * eu.x;
-  *cuv = (ev.x * eu.y - ev.y * eu.x) / rho2 - 2.0f * cru * (lx * ev.x + ly * ev.y) / (rho2 * rho2);
-}
-
-/* lg_angle_derivatives, lane by lane (ld = (lx, ly, lz), e uniform). */
-LG_INLINE void lg_angle_derivatives8(float8 lx, float8 ly, float8 lz, float8 r, float8 inv_r, float8 sin_g, float3 e,
-                                     float8* g1, float8* g2, float8* c1, float8* c2) {
-  const float8 de = lx * e.x + ly * e.y + lz * e.z;
-  const float8 inv_r3 = inv_r * inv_r * inv_r;
-  const float8 wz = lz * inv_r;
-  const float8 f1 = -e.z * inv_r + lz * de * inv_r3;
-  const float8 f2 = (2.0f * e.z * de + lz - 3.0f * lz * de * de * inv_r * inv_r) * inv_r3;
-  *g1 = (e.z - wz * de * inv_r) / (r * sin_g);
-  *g2 = -f2 / sin_g + f1 * f1 * wz / (sin_g * sin_g * sin_g);
-  const float8 rho2 = lx * lx + ly * ly;
-  const float8 cr = lx * e.y - ly * e.x;
-  *c1 = cr / rho2;
-  *c2 = -2.0f * cr * (lx * e.x + ly * e.y) / (rho2 * rho2);
+  const float8 fuu = (2.0f * eu.z * du + lz - 3.0f * lz * du * du * inv_r2) * inv_r3;
+  const float8 fvv = (2.0f * ev.z * dv + lz - 3.0f * lz * dv * dv * inv_r2) * inv_r3;
+  const float8 fuv = (eu.z * dv + ev.z * du - 3.0f * lz * du * dv * inv_r2) * inv_r3;
+  *gu1 = (eu.z - wz * du * inv_r) * inv_r * inv_s;
+  *gv1 = (ev.z - wz * dv * inv_r) * inv_r * inv_s;
+  *gu2 = -fuu * inv_s + fu * fu * wz * inv_s3;
+  *gv2 = -fvv * inv_s + fv * fv * wz * inv_s3;
+  *guv = -fuv * inv_s + fu * fv * wz * inv_s3;
+  const float8 cru = lx * eu.y - ly * eu.x, crv = lx * ev.y - ly * ev.x;
+  const float8 inv_rho4 = inv_rho2 * inv_rho2;
+  *cu1 = cru * inv_rho2;
+  *cv1 = crv * inv_rho2;
+  *cu2 = -2.0f * cru * (lx * eu.x + ly * eu.y) * inv_rho4;
+  *cv2 = -2.0f * crv * (lx * ev.x + ly * ev.y) * inv_rho4;
+  *cuv = (ev.x * eu.y - ev.y * eu.x) * inv_rho2 - 2.0f * cru * (lx * ev.x + ly * ev.y) * inv_rho4;
 }
 
 /* Eight slots per work item with explicit float8 arithmetic (CPU devices: one AVX lane per
@@ -685,13 +703,10 @@ __kernel void lg_direct_far8(__constant const lg_face* faces, LG_LUM_SPACE const
     /* lg_far_illuminance's corrections (same operations, lane by lane); where they do not hold
      * the bound is infinite, so that lg_direct_refine takes the texel. */
     __global const float* t = angles + L.curv;
-    const float8 r = r2 * inv_r;
     const float8 sin_raw = sqrt(lx * lx + ly * ly) * inv_r;
     const float8 sin_g = fmax(sin_raw, 1e-6f);
     float8 gu1, gu2, cu1, cu2, gv1, gv2, cv1, cv2, guv, cuv;
-    lg_angle_derivatives8(lx, ly, lz, r, inv_r, sin_g, eu, &gu1, &gu2, &cu1, &cu2);
-    lg_angle_derivatives8(lx, ly, lz, r, inv_r, sin_g, ev, &gv1, &gv2, &cv1, &cv2);
-    lg_angle_mixed8(lx, ly, lz, r, inv_r, sin_g, eu, ev, &guv, &cuv);
+    lg_angle_derivatives8(lx, ly, lz, inv_r, sin_g, eu, ev, &gu1, &gu2, &cu1, &cu2, &gv1, &gv2, &cv1, &cv2, &guv, &cuv);
     const float8 Gu = gu1 * (F.du * LG_RAD_TO_DEG), Gv = gv1 * (F.dv * LG_RAD_TO_DEG);
     const float8 Cu = cu1 * (F.du * LG_RAD_TO_DEG), Cv = cv1 * (F.dv * LG_RAD_TO_DEG);
     const float8 aGu = fabs(Gu), aGv = fabs(Gv), aCu = fabs(Cu), aCv = fabs(Cv);
@@ -716,8 +731,9 @@ __kernel void lg_direct_far8(__constant const lg_face* faces, LG_LUM_SPACE const
     const float8 z0 = tg * wg, z1 = (1.0f - tg) * wg;
     const float8 shift_g = (LG_RAD_TO_DEG / 24.0f) * (dudu * gu2 + dvdv * gv2);
     const float8 shift_c = (LG_RAD_TO_DEG / 24.0f) * (dudu * cu2 + dvdv * cv2);
-    const float8 pg0 = lg_phi_signed8(z0 + shift_g, aGu, aGv), pg1 = lg_phi_signed8(z1 - shift_g, aGu, aGv);
-    const float8 pc0 = lg_phi_signed8(tc * wc + shift_c, aCu, aCv), pc1 = lg_phi_signed8((1.0f - tc) * wc - shift_c, aCu, aCv);
+    const lg_trap8 Tg = lg_trap8_of(aGu, aGv), Tc = lg_trap8_of(aCu, aCv);
+    const float8 pg0 = lg_trap8_phi(Tg, z0 + shift_g), pg1 = lg_trap8_phi(Tg, z1 - shift_g);
+    const float8 pc0 = lg_trap8_phi(Tc, tc * wc + shift_c), pc1 = lg_trap8_phi(Tc, (1.0f - tc) * wc - shift_c);
     const float8 lit_mean = centre_i + slope_g * shift_g + slope_c * shift_c + twist * (Gu * Cu + Gv * Cv) * (1.0f / 12.0f) +
                             kg0 * pg0 + kg1 * pg1 + kc0 * pc0 + kc1 * pc1;
     /* The step: taken away inside the range, the lit sliver alone outside it. */
@@ -731,20 +747,20 @@ __kernel void lg_direct_far8(__constant const lg_face* faces, LG_LUM_SPACE const
     const int planar_hi = fabs(L.g_lit_hi - 90.0f) < 1e-4f, planar_lo = fabs(L.g_lit_lo - 90.0f) < 1e-4f;
     const int8 planar = select((int8)(planar_lo ? -1 : 0), (int8)(planar_hi ? -1 : 0), hi_step);
     const float8 az = fabs(eu.z) * F.du, bz = fabs(ev.z) * F.dv;
-    const float8 beyond_plane = select(lg_survival_signed8(lz, az, bz), lg_survival_signed8(-lz, az, bz), hi_step);
-    const float8 surv = select(lg_survival_signed8(step_z, aGu, aGv), select(1.0f - beyond_plane, beyond_plane, lit), planar);
+    const lg_trap8 Tp = lg_trap8_of(az, bz);
+    const float8 beyond_plane = lg_trap8_survival(Tp, select(lz, -lz, hi_step));
+    const float8 surv = select(lg_trap8_survival(Tg, step_z), select(1.0f - beyond_plane, beyond_plane, lit), planar);
     const float8 mean_i = select(step_out * surv + select(kg1 * pg1, kg0 * pg0, hi_at0), lit_mean - step_in * surv, lit);
     const float8 mu = -3.0f * a * F.du * inv_r * inv_r, mv = -3.0f * b * F.dv * inv_r * inv_r;
     const float8 k_g = lg_regression8(mu, mv, Gu, Gv), k_c = lg_regression8(mu, mv, Cu, Cv);
-    const float8 rg0 = lg_ramp_moment8(z0 + shift_g, aGu, aGv), rg1 = lg_ramp_moment8(z1 - shift_g, aGu, aGv);
+    const float8 rg0 = lg_trap8_ramp(Tg, z0 + shift_g), rg1 = lg_trap8_ramp(Tg, z1 - shift_g);
     const float8 lit_cov = (1.0f / 12.0f) * ((slope_g * Gu + slope_c * Cu) * mu + (slope_g * Gv + slope_c * Cv) * mv) +
                            k_g * (kg1 * rg1 - kg0 * rg0) +
-                           k_c * (kc1 * lg_ramp_moment8((1.0f - tc) * wc - shift_c, aCu, aCv) -
-                                  kc0 * lg_ramp_moment8(tc * wc + shift_c, aCu, aCv));
+                           k_c * (kc1 * lg_trap8_ramp(Tc, (1.0f - tc) * wc - shift_c) - kc0 * lg_trap8_ramp(Tc, tc * wc + shift_c));
     const float8 k_p = lg_regression8(mu, mv, (float8)(eu.z * F.du), (float8)(ev.z * F.dv));
-    const float8 beyond_m = select(-k_p * lg_step_moment8(lz, az, bz), k_p * lg_step_moment8(-lz, az, bz), hi_step);
+    const float8 beyond_m = select(-k_p, k_p, hi_step) * lg_trap8_step(Tp, select(lz, -lz, hi_step));
     const float8 side = select(select((float8)(1.0f), (float8)(-1.0f), hi_at0), select((float8)(-1.0f), (float8)(1.0f), hi_at1), lit);
-    const float8 region = select(side * k_g * lg_step_moment8(step_z, aGu, aGv), select(-beyond_m, beyond_m, lit), planar);
+    const float8 region = select(side * k_g * lg_trap8_step(Tg, step_z), select(-beyond_m, beyond_m, lit), planar);
     const float8 cov = select(select(k_g * kg1 * rg1, -k_g * kg0 * rg0, hi_at0), lit_cov, lit) + select(step, -step, lit) * region;
     const float8 q = (F.du + F.dv) * inv_r;
     const float8 half_g = 0.5f * span_g + eps_g + fabs(shift_g), half_c = 0.5f * span_c + eps_c + fabs(shift_c);
