@@ -231,6 +231,36 @@ double Photometry::intensity_cd(double c_value, double gamma_value) const {
   return (1.0 - tc) * ((1.0 - tg) * i00 + tg * i01) + tc * ((1.0 - tg) * i10 + tg * i11);
 }
 
+OpeningShape luminous_opening_shape(const Photometry& p) {
+  const LuminousOpening& o = p.luminous_opening_m;
+  OpeningShape s;
+  double x = 0.0, y = 0.0;  // extents along the luminaire's x (C0) and y (C90)
+  bool round = false;
+  if (p.format == "EULUMDAT") {
+    // Field 16 (stored as `length`) lies along C90, field 17 b1 (`width`) along C0; b1 = 0 is
+    // a circular area of diameter `length`.
+    round = o.width == 0.0 && o.length != 0.0;
+    x = round ? std::fabs(o.length) : std::fabs(o.width);
+    y = std::fabs(o.length);
+  } else {
+    // LM-63: `length` along C0, `width` along C90; a negative value is a round shape whose
+    // diameter is its magnitude.
+    round = o.width < 0.0 || o.length < 0.0;
+    x = std::fabs(o.length);
+    y = std::fabs(o.width);
+    if (round) x = y = std::max(x, y);
+  }
+  s.height = std::fabs(o.height);
+  if (x == 0.0 && y == 0.0) {
+    s.shape = s.height == 0.0 ? "point" : "cylinder";  // a vertical line source is a cylinder of no width
+    return s;
+  }
+  s.length = x;
+  s.width = y;
+  s.shape = round ? (s.height == 0.0 ? "disk" : "cylinder") : (s.height == 0.0 ? "rectangle" : "box");
+  return s;
+}
+
 double Photometry::max_cd() const {
   double m = 0.0;
   for (double v : candela) m = std::max(m, v);

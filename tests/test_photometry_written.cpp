@@ -85,12 +85,15 @@ struct Ldt {
   double lorl = 100.0;
   std::function<double(double, double)> cd_per_klm = [](double, double) { return 100.0; };
   bool equidistant_g = true;
+  // Fields 16-21: luminous length or diameter (along C90), width b1 (along C0; 0 = circular),
+  // heights at C0, C90, C180, C270, in mm.
+  std::string luminous = "500\n250\n0\n0\n0\n0\n";
 
   std::string text() const {
     std::ostringstream s;
     s << "luxgrid test\n1\n" << isym << "\n" << mc << "\n" << num(360.0 / mc) << "\n" << g.size() << "\n"
       << (equidistant_g ? num(g[1] - g[0]) : "0") << "\nreport\nluminaire\nnumber\nfile.ldt\ndate\n"
-      << "600\n300\n50\n500\n250\n0\n0\n0\n0\n100\n" << num(lorl) << "\n" << num(conversion) << "\n0\n"
+      << "600\n300\n50\n" << luminous << "100\n" << num(lorl) << "\n" << num(conversion) << "\n0\n"
       << n_sets << "\n";
     for (int i = 0; i < n_sets; ++i) {
       s << (i == 0 ? lamps : "2") << "\nLED\n" << num(i == 0 ? flux : 3000.0) << "\n3000\n1B\n20\n";
@@ -313,6 +316,52 @@ TEST(WrittenIes, OpeningFeetAndMetres) {
   spec.units = 2;
   p = ies(spec);
   EXPECT_DOUBLE_EQ(p.luminous_opening_m.width, 2.0);
+}
+
+// The opening as a shape (contract, "Luminaires of real size"): IES length along C0 and width
+// along C90, negative for round; EULUMDAT length along C90 and width b1 along C0, b1 = 0 round.
+TEST(WrittenIes, OpeningShapes) {
+  const auto shape = [](double width, double length, double height) {
+    Ies spec;
+    spec.width = width;
+    spec.length = length;
+    spec.height = height;
+    return luxgrid::luminous_opening_shape(ies(spec));
+  };
+  auto s = shape(0.15, 1.2, 0.0);
+  EXPECT_EQ(s.shape, "rectangle");
+  EXPECT_DOUBLE_EQ(s.length, 1.2);  // along the luminaire's x = C0
+  EXPECT_DOUBLE_EQ(s.width, 0.15);
+  s = shape(0.15, 1.2, 0.05);
+  EXPECT_EQ(s.shape, "box");
+  EXPECT_DOUBLE_EQ(s.height, 0.05);
+  s = shape(-0.3, -0.3, 0.0);
+  EXPECT_EQ(s.shape, "disk");
+  EXPECT_DOUBLE_EQ(s.length, 0.3);
+  EXPECT_DOUBLE_EQ(s.width, 0.3);
+  s = shape(-0.2, -0.2, 0.4);
+  EXPECT_EQ(s.shape, "cylinder");
+  EXPECT_DOUBLE_EQ(s.height, 0.4);
+  EXPECT_EQ(shape(0.0, 0.0, 0.0).shape, "point");
+}
+
+TEST(WrittenLdt, OpeningShapes) {
+  Ldt spec;  // 500 mm along C90, b1 250 mm along C0
+  auto s = luxgrid::luminous_opening_shape(luxgrid::parse_ldt(spec.text(), "t.ldt"));
+  EXPECT_EQ(s.shape, "rectangle");
+  EXPECT_DOUBLE_EQ(s.length, 0.25);  // along the luminaire's x = C0: b1
+  EXPECT_DOUBLE_EQ(s.width, 0.5);
+  spec.luminous = "300\n0\n0\n0\n0\n0\n";
+  s = luxgrid::luminous_opening_shape(luxgrid::parse_ldt(spec.text(), "t.ldt"));
+  EXPECT_EQ(s.shape, "disk");
+  EXPECT_DOUBLE_EQ(s.length, 0.3);
+  EXPECT_DOUBLE_EQ(s.width, 0.3);
+  spec.luminous = "300\n0\n40\n40\n40\n40\n";
+  s = luxgrid::luminous_opening_shape(luxgrid::parse_ldt(spec.text(), "t.ldt"));
+  EXPECT_EQ(s.shape, "cylinder");
+  EXPECT_DOUBLE_EQ(s.height, 0.04);
+  spec.luminous = "0\n0\n0\n0\n0\n0\n";
+  EXPECT_EQ(luxgrid::luminous_opening_shape(luxgrid::parse_ldt(spec.text(), "t.ldt")).shape, "point");
 }
 
 // ---- Layout quirks ----

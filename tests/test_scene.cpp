@@ -380,7 +380,7 @@ TEST_F(SceneTest, UnknownKeysAtEveryLevel) {
   j = base;
   j["luminaires"][1]["postion"] = {1, 1, 1};
   EXPECT_EQ(expect_refused(j, "/luminaires/1/postion"),
-            "unknown key (expected one of photometry, position, rotation_deg, flux_lm, multiplier)");
+            "unknown key (expected one of photometry, position, rotation_deg, flux_lm, multiplier, point_source)");
   j = base;
   j["sensors"][0]["nrmal"] = {0, 0, 1};
   expect_refused(j, "/sensors/0/nrmal");

@@ -170,9 +170,21 @@ struct Engine::Impl {
     res.luminaire_count = static_cast<int>(scene.luminaires.size());
     res.reflectance_used = reflectance_used;
     for (double lm : luminaire_lumens) res.luminaire_lumens += lm;
+    // Luminous openings are not modelled yet (issue 13, item 4): every luminaire is a point, and
+    // one whose file gives an opening, without "point_source": true, says so.
+    std::vector<std::string> opening_warnings;
     for (std::size_t i = 0; i < scene.luminaires.size(); ++i) {
       const LuminaireSpec& l = scene.luminaires[i];
-      res.luminaire_items.push_back({l.photometry_path, luminaire_lumens[i], true, l.photometry->warnings});
+      const OpeningShape opening = luminous_opening_shape(*l.photometry);
+      res.luminaire_items.push_back({l.photometry_path, luminaire_lumens[i], true, opening, l.photometry->warnings});
+      if (!l.point_source && opening.shape != "point") {
+        char size[96];
+        std::snprintf(size, sizeof size, "%g x %g x %g m", opening.length, opening.width, opening.height);
+        opening_warnings.push_back("/luminaires/" + std::to_string(i) + ": " + l.photometry_path + ": its luminous opening (" +
+                                   opening.shape + ", " + size +
+                                   ") is not modelled yet, so it is computed as a point source (set \"point_source\": true "
+                                   "to say that this is intended)");
+      }
     }
 
     direct->run(last_run, true);
@@ -196,6 +208,7 @@ struct Engine::Impl {
     }
     res.solver = sol.report;
     res.warnings = runtime.warnings();
+    res.warnings.insert(res.warnings.end(), opening_warnings.begin(), opening_warnings.end());
     res.warnings.insert(res.warnings.end(), indirect->setup_warnings().begin(), indirect->setup_warnings().end());
     res.warnings.insert(res.warnings.end(), sol.warnings.begin(), sol.warnings.end());
 

@@ -48,6 +48,9 @@ nlohmann::ordered_json summary_object(const Results& r, const ColorScale& scale)
   json items = json::array();
   for (const LuminaireItem& l : r.luminaire_items) {
     items.push_back({{"photometry", l.photometry},
+                     {"opening_m",
+                      {{"shape", l.opening.shape}, {"length", l.opening.length}, {"width", l.opening.width},
+                       {"height", l.opening.height}}},
                      {"point_source", l.point_source},
                      {"luminaire_lumens", l.luminaire_lumens},
                      {"warnings", l.warnings}});

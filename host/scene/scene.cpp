@@ -524,13 +524,17 @@ Scene read_scene_json(const json& doc, const std::string& where) {
   for (std::size_t i = 0; i < lums.size(); ++i) {
     const std::string p = index_pointer("luminaires", i);
     const json& j = lums[i];
-    in.object(j, p, {"photometry", "position", "rotation_deg", "flux_lm", "multiplier"});
+    in.object(j, p, {"photometry", "position", "rotation_deg", "flux_lm", "multiplier", "point_source"});
     LuminaireSpec l;
     l.photometry_path = in.string(in.required(j, p, "photometry"), p + "/photometry");
     l.position = in.vec3(in.required(j, p, "position"), p + "/position");
     if (const auto it = j.find("rotation_deg"); it != j.end()) l.rotation_deg = in.vec3(*it, p + "/rotation_deg");
     in.optional_number(j, p, "flux_lm", l.flux_lm);
     in.number_if(j, p, "multiplier", l.multiplier);
+    if (const auto it = j.find("point_source"); it != j.end()) {
+      if (!it->is_boolean()) fail(where, p + "/point_source", "must be true or false");
+      l.point_source = it->get<bool>();
+    }
     s.luminaires.push_back(std::move(l));
   }
 
@@ -685,6 +689,7 @@ std::string scene_to_json(const Scene& s) {
     o["rotation_deg"] = vec3(l.rotation_deg);
     o["flux_lm"] = optional(l.flux_lm);
     o["multiplier"] = l.multiplier;
+    o["point_source"] = l.point_source;
     lums.push_back(std::move(o));
   }
   ordered& sensors = j["sensors"] = ordered::array();

@@ -71,6 +71,23 @@ struct Photometry {
   double max_cd() const;
 };
 
+/// A luminous opening in the luminaire's frame, read as Radiance's ies2rad reads it (contract,
+/// "Luminaires of real size"): `shape` is "point", "rectangle", "box", "disk" or "cylinder";
+/// `length` along the luminaire's x (C0), `width` along its y (C90), both the diameter for round
+/// shapes, `height` along z; metres.
+struct OpeningShape {
+  std::string shape = "point";
+  double length = 0.0;
+  double width = 0.0;
+  double height = 0.0;
+};
+
+/// The file's luminous opening as a shape. IES: length along C0, width along C90, height,
+/// negative values for round shapes. EULUMDAT: the luminous area's length or diameter along
+/// C90, its width b1 along C0 (0: circular) and its height at C0 (the two formats differ by 90
+/// degrees).
+OpeningShape luminous_opening_shape(const Photometry& p);
+
 /// Reads an IES (.ies) or EULUMDAT (.ldt) file, chosen by extension (case-insensitive), else by
 /// content. Throws InputError "file:line: what is wrong" on malformed input.
 Photometry read_photometry_file(const std::string& path);

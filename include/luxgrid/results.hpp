@@ -5,6 +5,7 @@
 /// All illuminances and fluxes are maintained values (times the maintenance factor), except
 /// `utilance` and `luminaire_lumens` (contract, "Results in OUTDIR").
 
+#include <luxgrid/photometry.hpp>
 #include <luxgrid/scene.hpp>
 #include <luxgrid/surfaces.hpp>
 
@@ -95,6 +96,7 @@ struct LuminaireItem {
   std::string photometry;              ///< the scene's path of its photometric file
   double luminaire_lumens = 0.0;       ///< integrated from its candela table after scaling (initial)
   bool point_source = true;            ///< computed as a point (luminous openings are not modelled yet)
+  OpeningShape opening;                ///< the file's luminous opening (summary.json "opening_m")
   std::vector<std::string> warnings;   ///< what the reader found odd in the file, one sentence each
 };
 

@@ -75,6 +75,7 @@ struct LuminaireSpec {
   Vec3 rotation_deg{0.0, 0.0, 0.0};               ///< extrinsic X, then Y, then Z (R = Rz*Ry*Rx)
   std::optional<double> flux_lm;                  ///< rescales relative photometry to this lamp flux
   double multiplier = 1.0;
+  bool point_source = false;                      ///< "point_source": keep the point model for it
 };
 
 /// A named point where luxgrid reports the illuminance on a plane of the given normal.

@@ -120,6 +120,9 @@ expect_refused missing_reflectance "missing_reflectance.json: /reflectance: "
 reset; LUM1='{"photometry": "lum/iso.ies", "position": [4.5, 3.0, 3.4]}'; scene luminaire_above_ceiling.json
 expect_refused luminaire_above_ceiling "luminaire_above_ceiling.json: /luminaires/1/position: " "z = 3.4 > height 3.0"
 
+reset; LUM1='{"photometry": "lum/iso.ies", "position": [4.5, 3.0, 2.6], "point_source": "yes"}'; scene point_source_not_bool.json
+expect_refused point_source_not_bool "point_source_not_bool.json: /luminaires/1/point_source: " "must be true or false"
+
 # Nearer than the documented minimum (0.5 mm) to a face: 0.3 mm below the ceiling, 0.4 mm from wall_x0.
 reset; LUM1='{"photometry": "lum/iso.ies", "position": [4.5, 3.0, 2.9997]}'; scene luminaire_too_close_to_ceiling.json
 expect_refused luminaire_too_close_to_ceiling "luminaire_too_close_to_ceiling.json: /luminaires/1/position: " "0.3 mm from the ceiling; a luminaire's photometric centre must be at least 0.5 mm from every face"
