@@ -131,58 +131,54 @@ LG_INLINE float lg_curvature_bound(lg_lid L, __global const float* angles, float
   return eg + ec + map * (qu * qu + qv * qv) + step;
 }
 
-/* E[(Y - z)+] for Y = a X1 + b X2 with X1, X2 uniform on [-1/2, 1/2] (a trapezoidal density)
- * and z >= 0: the mean over a cell of a unit kink at distance z from the centre value, where
- * the angle varies linearly by a along one side and b along the other. */
-LG_INLINE float lg_phi(float z, float a, float b) {
+/* Moments of Y = a X1 + b X2 with X1, X2 uniform on [-1/2, 1/2] (a trapezoidal density), at
+ * z >= 0, where an angle varies linearly by a along one side of a cell and b along the other:
+ * phi = E[(Y - z)+], the mean over the cell of a unit kink at distance z from the centre value;
+ * surv = P(Y > z), the part of the cell beyond a step at distance z; psi = E[((Y - z)+)^2]
+ * (twice the integral of phi beyond z). The vector kernel's copy is lg_trap8_moments. */
+LG_INLINE void lg_trap_moments(float z, float a, float b, float* phi, float* surv, float* psi) {
   const float hi = fmax(a, b), lo = fmin(a, b);
   const float c1 = 0.5f * (hi - lo), c2 = 0.5f * (hi + lo);
-  if (!(hi > 0.0f) || z >= c2) return 0.0f;
-  if (z > c1) {
-    const float m = c2 - z;
-    return m * m * m / (6.0f * hi * lo);
+  if (!(hi > 0.0f) || z >= c2) {
+    *phi = *surv = *psi = 0.0f;
+    return;
   }
-  return 0.5f * (c1 - z) - (c1 * c1 - z * z) / (2.0f * hi) + lo * lo / (6.0f * hi);
-}
-
-/* P(Y > z) for the same Y and z >= 0: the part of a cell beyond a step at distance z. */
-LG_INLINE float lg_survival(float z, float a, float b) {
-  const float hi = fmax(a, b), lo = fmin(a, b);
-  const float c1 = 0.5f * (hi - lo), c2 = 0.5f * (hi + lo);
-  if (!(hi > 0.0f) || z >= c2) return 0.0f;
   if (z > c1) {
-    const float m = c2 - z;
-    return m * m / (2.0f * hi * lo);
+    const float m = c2 - z, inv_hilo = 1.0f / (hi * lo);
+    *phi = m * m * m * inv_hilo / 6.0f;
+    *surv = 0.5f * m * m * inv_hilo;
+    *psi = m * m * m * m * inv_hilo / 12.0f;
+    return;
   }
-  return 0.5f - z / hi;
-}
-
-/* E[((Y - z)+)^2] for the same Y and z >= 0 (twice the integral of lg_phi beyond z). */
-LG_INLINE float lg_psi(float z, float a, float b) {
-  const float hi = fmax(a, b), lo = fmin(a, b);
-  const float c1 = 0.5f * (hi - lo), c2 = 0.5f * (hi + lo);
-  if (!(hi > 0.0f) || z >= c2) return 0.0f;
-  if (z > c1) {
-    const float m = c2 - z;
-    return m * m * m * m / (12.0f * hi * lo);
-  }
-  return 0.5f * (c1 - z) * (c1 - z) - (2.0f * c1 * c1 * c1 / 3.0f - c1 * c1 * z + z * z * z / 3.0f) / hi +
+  *phi = 0.5f * (c1 - z) - (c1 * c1 - z * z) / (2.0f * hi) + lo * lo / (6.0f * hi);
+  *surv = 0.5f - z / hi;
+  *psi = 0.5f * (c1 - z) * (c1 - z) - (2.0f * c1 * c1 * c1 / 3.0f - c1 * c1 * z + z * z * z / 3.0f) / hi +
          lo * lo * (c1 - z) / (3.0f * hi) + lo * lo * lo / (12.0f * hi);
 }
 
-/* lg_phi and lg_survival for a signed distance (a node on the near side of the centre). */
-LG_INLINE float lg_phi_signed(float z, float a, float b) { return z >= 0.0f ? lg_phi(z, a, b) : lg_phi(-z, a, b) - z; }
-LG_INLINE float lg_survival_signed(float z, float a, float b) {
-  return z >= 0.0f ? lg_survival(z, a, b) : 1.0f - lg_survival(-z, a, b);
+/* The same for a signed distance (a node on the near side of the centre), one evaluation at
+ * |z| each: phi, the survival, and the first moments E[(Y - z)+ Y] and E[1{Y > z} Y] that carry
+ * a kink's and a step's covariance with anything linear across the cell. */
+LG_INLINE float lg_phi_signed(float z, float a, float b) {
+  float phi, surv, psi;
+  lg_trap_moments(fabs(z), a, b, &phi, &surv, &psi);
+  return phi + fmax(-z, 0.0f);
 }
-/* E[(Y - z)+ Y] and E[1{Y > z} Y] for a signed z: the first moments that carry a kink's and a
- * step's covariance with anything linear across the cell. */
+LG_INLINE float lg_survival_signed(float z, float a, float b) {
+  float phi, surv, psi;
+  lg_trap_moments(fabs(z), a, b, &phi, &surv, &psi);
+  return z >= 0.0f ? surv : 1.0f - surv;
+}
 LG_INLINE float lg_ramp_moment(float z, float a, float b) {
-  const float psi = z >= 0.0f ? lg_psi(z, a, b) : (a * a + b * b) / 12.0f + z * z - lg_psi(-z, a, b);
-  return psi + z * lg_phi_signed(z, a, b);
+  float phi, surv, psi;
+  lg_trap_moments(fabs(z), a, b, &phi, &surv, &psi);
+  const float psi_signed = z >= 0.0f ? psi : (a * a + b * b) / 12.0f + z * z - psi;
+  return psi_signed + z * (phi + fmax(-z, 0.0f));
 }
 LG_INLINE float lg_step_moment(float z, float a, float b) {
-  return lg_phi_signed(z, a, b) + z * lg_survival_signed(z, a, b);
+  float phi, surv, psi;
+  lg_trap_moments(fabs(z), a, b, &phi, &surv, &psi);
+  return phi + fmax(-z, 0.0f) + z * (z >= 0.0f ? surv : 1.0f - surv);
 }
 /* Regression slope of m = ma X + mb Y on l = la X + lb Y (X, Y uniform on [-1/2, 1/2]). */
 LG_INLINE float lg_regression(float ma, float mb, float la, float lb) {
@@ -224,16 +220,19 @@ LG_INLINE void lg_angle_derivatives(float3 ld, float3 w, float r, float sin_g, f
  * table's own structure (docs/direct.md, "The intensity's variation across a cell"): the centre
  * value, plus the mean shift of gamma and C over the cell times the slopes, the table's twist
  * times the covariance of C and gamma, each kink of the two nodes around the centre in gamma
- * and in C at its place (lg_phi), and the covariance of I with the geometric factor; all with
+ * and in C at its place (lg_trap_moments), and the covariance of I with the geometric factor; all with
  * the map from the cell to (C, gamma) taken to second order. That holds where the cell's span
  * of angles holds no other node, no pole and no step. There *screen gets the bound of what is
  * left (the map's higher orders against the kinks and slopes) and *modelled is true; elsewhere
  * the uncorrected centre value and the worst-case bound of lg_curvature_bound (lg_direct_far
- * then lists the texel for lg_direct_refine whatever that bound says, as lg_direct_far8 does). Both bounds, and *split (the
- * worst case per axis for sub-cells), are times the geometric factor: lux per candela scale. */
+ * then lists the texel for lg_direct_refine whatever that bound says, as lg_direct_far8 does).
+ * With need_split, *split gets the worst case per axis for sub-cells (lg_direct_refine's
+ * adaptive parts use it; 0 otherwise, where the worst-case bound is not needed). Both bounds
+ * and *split are times the geometric factor: lux per candela scale. */
 LG_INLINE float lg_far_illuminance(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, LG_LID_TABLE_PARAM,
                                    __global const float* angles, __global const int* luts, float3 centre, float3 u,
-                                   float3 v, float3 n, float du, float dv, float* screen, float4* split, bool* modelled) {
+                                   float3 v, float3 n, float du, float dv, bool need_split, float* screen, float4* split,
+                                   bool* modelled) {
   const float3 d = centre - lum->position.xyz;
   const float h = fmax(-dot(d, n), 0.0f); /* 0 when the source is behind the face */
   const float r2 = dot(d, d);
@@ -262,9 +261,14 @@ LG_INLINE float lg_far_illuminance(LG_LUM_SPACE const lg_luminaire* lum, lg_lid 
   const float3 ev = (float3)(dot(lum->to_local0.xyz, v), dot(lum->to_local1.xyz, v), dot(lum->to_local2.xyz, v));
   const float3 w = ld * inv_r;
   const float qu = du * inv_r, qv = dv * inv_r;
-  const float worst = lg_curvature_bound(L, angles, w, eu, ev, qu, qv, c, gamma, ic, tc, wc, ig, tg, wg, split);
   const float gm = fabs(geometric * mean);
-  *split *= gm;
+  /* The worst-case bound reads the prefix tables: only where it is used. */
+  float worst = 0.0f;
+  *split = (float4)(0.0f);
+  if (need_split) {
+    worst = lg_curvature_bound(L, angles, w, eu, ev, qu, qv, c, gamma, ic, tc, wc, ig, tg, wg, split);
+    *split *= gm;
+  }
 
   __global const float* t = angles + L.curv;
   const float sin_raw = sqrt(w.x * w.x + w.y * w.y);
@@ -298,6 +302,10 @@ LG_INLINE float lg_far_illuminance(LG_LUM_SPACE const lg_luminaire* lum, lg_lid 
   }
   *modelled = valid;
   if (!valid) {
+    if (!need_split) {
+      float4 unused;
+      worst = lg_curvature_bound(L, angles, w, eu, ev, qu, qv, c, gamma, ic, tc, wc, ig, tg, wg, &unused);
+    }
     *screen = gm * worst;
     return centre_i * geometric * mean;
   }
@@ -453,7 +461,7 @@ LG_INLINE float lg_adaptive_illuminance(LG_LUM_SPACE const lg_luminaire* lum, lg
     float4 split;
     bool modelled;
     const float value =
-        lg_far_illuminance(lum, L, LG_LID_TABLE_ARGS, angles, luts, centre, u, v, n, p.z, p.w, &screen, &split, &modelled);
+        lg_far_illuminance(lum, L, LG_LID_TABLE_ARGS, angles, luts, centre, u, v, n, p.z, p.w, true, &screen, &split, &modelled);
     const bool near = lg_is_near(s, r2);
     /* A near part is halved along both axes (its children are smaller than the near field). */
     const float along_u = split.x + split.z, along_v = split.y + split.w;
@@ -528,7 +536,7 @@ __kernel void lg_direct_far(__constant const lg_face* faces, LG_LUM_SPACE const 
     float4 split;
     bool modelled;
     const float value = lg_far_illuminance(&lums[k], lids[lums[k].lid], LG_LID_TABLE_ARGS, angles, luts, centre, u, v,
-                                           F.normal.xyz, F.du, F.dv, &screen, &split, &modelled);
+                                           F.normal.xyz, F.du, F.dv, false, &screen, &split, &modelled);
     const float3 d = centre - lums[k].position.xyz;
     const bool near = lg_is_near(s, dot(d, d));
     e += near ? 0.0f : lums[k].position.w * value;
@@ -547,9 +555,8 @@ LG_INLINE float8 lg_gather8(__global const float* t, int8 index) {
   return vload8(0, out);
 }
 
-/* The vector kernel evaluates many moments of the same trapezoidal Y (lg_phi and friends): its
- * constants and reciprocals are taken once per lane and luminaire, and each signed moment is
- * one evaluation at |z| (the formulas are those of lg_phi, lg_survival and lg_psi). */
+/* The vector kernel evaluates many moments of the same trapezoidal Y: its constants and
+ * reciprocals are taken once per lane and luminaire (the formulas are lg_trap_moments'). */
 typedef struct {
   float8 hi, lo, c1, c2, inv_hi, inv_hilo, var, empty;
 } lg_trap8;
@@ -842,7 +849,7 @@ __kernel void lg_direct_refine(__constant const lg_face* faces, LG_LUM_SPACE con
     float4 split;
     bool modelled;
     const float value = lg_far_illuminance(&lums[k], lids[lums[k].lid], LG_LID_TABLE_ARGS, angles, luts, centre, u, v, n,
-                                           F.du, F.dv, &screen, &split, &modelled);
+                                           F.du, F.dv, false, &screen, &split, &modelled);
     if (k < LG_REFINE_CACHE) cached_value[k] = value, cached_screen[k] = screen;
     root_sum += sqrt(lums[k].position.w * screen);
   }
@@ -857,8 +864,8 @@ __kernel void lg_direct_refine(__constant const lg_face* faces, LG_LUM_SPACE con
     } else {
       float4 split;
       bool modelled;
-      far_value = lg_far_illuminance(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, centre, u, v, n, F.du, F.dv, &screen,
-                                     &split, &modelled);
+      far_value = lg_far_illuminance(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, centre, u, v, n, F.du, F.dv, false,
+                                     &screen, &split, &modelled);
     }
     const float share = root_sum > 0.0f ? tol * sqrt(w * screen) / root_sum : 0.0f;
     const float3 d = centre - lums[k].position.xyz;

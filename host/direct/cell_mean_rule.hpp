@@ -23,13 +23,6 @@ bool is_near_field(Real s, Real r2) {
   return s * s >= ratio * ratio * r2;
 }
 
-/// The squared distance within which a cell of larger side s is in the near field.
-template <class Real>
-Real near_field_reach2(Real s) {
-  const Real ratio = static_cast<Real>(LG_NEAR_FIELD_RATIO);
-  return (s / ratio) * (s / ratio);
-}
-
 /// Second-order mean of the geometric term h / r^3 over a du x dv cell whose centre is offset
 /// (a, b) in-plane from the source's foot point, relative to its centre value.
 template <class Real>

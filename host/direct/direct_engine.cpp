@@ -281,11 +281,11 @@ void DirectEngine::run(DirectRun& out, bool read_texels) {
     // The refine launch needs the list's length: one 4-byte read (the only wait inside an update).
     cl_int refine_count = 0;
     q.enqueueReadBuffer(refine_count_buf_, CL_TRUE, 0, sizeof(cl_int), &refine_count, nullptr, &read_count);
-    refined_count_ = static_cast<std::size_t>(std::max<cl_int>(refine_count, 0));
-    if (refined_count_ > 0) {
+    const auto refined = static_cast<std::size_t>(std::max<cl_int>(refine_count, 0));
+    if (refined > 0) {
       refine_kernel_.setArg(2, n_lum);
       const std::size_t refine_local = std::min<std::size_t>(local_size_, 16);
-      q.enqueueNDRangeKernel(refine_kernel_, cl::NullRange, cl::NDRange(round_up(refined_count_, refine_local)),
+      q.enqueueNDRangeKernel(refine_kernel_, cl::NullRange, cl::NDRange(round_up(refined, refine_local)),
                              cl::NDRange(refine_local), nullptr, &refine);
     }
     q.enqueueNDRangeKernel(flux_kernel_, cl::NullRange, cl::NDRange(group_count_ * flux_local_), cl::NDRange(flux_local_),
@@ -319,7 +319,7 @@ void DirectEngine::run(DirectRun& out, bool read_texels) {
     }
     out.upload_ms = (upload() ? event_ms(upload) : 0.0) + event_ms(reset);
     out.refine_ms = refine() ? event_ms(refine) : 0.0;
-    out.refined_texels = refined_count_;
+    out.refined_texels = refined;
     out.kernel_ms = event_ms(far) + event_ms(face_max) + event_ms(select) + out.refine_ms;
     out.reduction_ms = event_ms(flux) + event_ms(reduce);
     out.sensors_ms = sensors() ? event_ms(sensors) : 0.0;

@@ -64,9 +64,6 @@ class DirectEngine {
   std::size_t work_group_size() const { return local_size_; }
   bool luminaires_in_constant_memory() const { return luminaires_constant_; }
   bool lid_in_image() const { return lid_image_; }
-  /// Texels that the last run recomputed with sub-cells (near a source, or where the
-  /// intensity varies too much across the cell).
-  std::size_t refined_texel_count() const { return refined_count_; }
 
  private:
   ClRuntime* runtime_;
@@ -86,7 +83,6 @@ class DirectEngine {
   bool luminaires_constant_ = true;
   bool luminaires_dirty_ = true;
   bool lid_image_ = true;
-  std::size_t refined_count_ = 0;
   std::vector<lg_luminaire> luminaires_;
   std::vector<lg_sensor> sensors_;
   BuildReport build_report_;

@@ -17,7 +17,6 @@ struct V3 {
   V3 operator+(const V3& o) const { return {x + o.x, y + o.y, z + o.z}; }
   V3 operator-(const V3& o) const { return {x - o.x, y - o.y, z - o.z}; }
   V3 operator*(Real s) const { return {x * s, y * s, z * s}; }
-  Real dot3(const Real* o) const { return x * o[0] + y * o[1] + z * o[2]; }
   Real dot(const V3& o) const { return x * o.x + y * o.y + z * o.z; }
 };
 
@@ -68,58 +67,48 @@ struct FaceView {
   int nu, nv;
 };
 
-// E[(Y - z)+] of a trapezoidal Y (lg_phi).
+// phi = E[(Y - z)+], surv = P(Y > z), psi = E[((Y - z)+)^2] of the trapezoidal Y at z >= 0
+// (lg_trap_moments).
 template <class Real>
-Real phi(Real z, Real a, Real b) {
-  const Real hi = std::max(a, b), lo = std::min(a, b);
-  const Real c1 = Real(0.5) * (hi - lo), c2 = Real(0.5) * (hi + lo);
-  if (!(hi > Real(0)) || z >= c2) return Real(0);
-  if (z > c1) {
-    const Real m = c2 - z;
-    return m * m * m / (Real(6) * hi * lo);
-  }
-  return Real(0.5) * (c1 - z) - (c1 * c1 - z * z) / (Real(2) * hi) + lo * lo / (Real(6) * hi);
-}
-
-// P(Y > z) of a trapezoidal Y (lg_survival).
-template <class Real>
-Real survival(Real z, Real a, Real b) {
-  const Real hi = std::max(a, b), lo = std::min(a, b);
-  const Real c1 = Real(0.5) * (hi - lo), c2 = Real(0.5) * (hi + lo);
-  if (!(hi > Real(0)) || z >= c2) return Real(0);
-  if (z > c1) {
-    const Real m = c2 - z;
-    return m * m / (Real(2) * hi * lo);
-  }
-  return Real(0.5) - z / hi;
-}
-
-// E[((Y - z)+)^2] (lg_psi).
-template <class Real>
-Real psi(Real z, Real a, Real b) {
-  const Real hi = std::max(a, b), lo = std::min(a, b);
-  const Real c1 = Real(0.5) * (hi - lo), c2 = Real(0.5) * (hi + lo);
-  if (!(hi > Real(0)) || z >= c2) return Real(0);
-  if (z > c1) {
-    const Real m = c2 - z;
-    return m * m * m * m / (Real(12) * hi * lo);
-  }
-  return Real(0.5) * (c1 - z) * (c1 - z) - (Real(2) * c1 * c1 * c1 / Real(3) - c1 * c1 * z + z * z * z / Real(3)) / hi +
-         lo * lo * (c1 - z) / (Real(3) * hi) + lo * lo * lo / (Real(12) * hi);
-}
+struct TrapMoments {
+  Real phi = 0, surv = 0, psi = 0;
+};
 
 template <class Real>
-Real phi_signed(Real z, Real a, Real b) { return z >= Real(0) ? phi(z, a, b) : phi(-z, a, b) - z; }
+TrapMoments<Real> trap_moments(Real z, Real a, Real b) {
+  const Real hi = std::max(a, b), lo = std::min(a, b);
+  const Real c1 = Real(0.5) * (hi - lo), c2 = Real(0.5) * (hi + lo);
+  if (!(hi > Real(0)) || z >= c2) return {};
+  if (z > c1) {
+    const Real m = c2 - z, inv_hilo = Real(1) / (hi * lo);
+    return {m * m * m * inv_hilo / Real(6), Real(0.5) * m * m * inv_hilo, m * m * m * m * inv_hilo / Real(12)};
+  }
+  return {Real(0.5) * (c1 - z) - (c1 * c1 - z * z) / (Real(2) * hi) + lo * lo / (Real(6) * hi), Real(0.5) - z / hi,
+          Real(0.5) * (c1 - z) * (c1 - z) - (Real(2) * c1 * c1 * c1 / Real(3) - c1 * c1 * z + z * z * z / Real(3)) / hi +
+              lo * lo * (c1 - z) / (Real(3) * hi) + lo * lo * lo / (Real(12) * hi)};
+}
+
+// The signed moments: lg_phi_signed, lg_survival_signed, lg_ramp_moment, lg_step_moment.
 template <class Real>
-Real survival_signed(Real z, Real a, Real b) { return z >= Real(0) ? survival(z, a, b) : Real(1) - survival(-z, a, b); }
-// lg_ramp_moment, lg_step_moment, lg_regression.
+Real phi_signed(Real z, Real a, Real b) {
+  return trap_moments(std::fabs(z), a, b).phi + std::max(-z, Real(0));
+}
+template <class Real>
+Real survival_signed(Real z, Real a, Real b) {
+  const Real s = trap_moments(std::fabs(z), a, b).surv;
+  return z >= Real(0) ? s : Real(1) - s;
+}
 template <class Real>
 Real ramp_moment(Real z, Real a, Real b) {
-  const Real p = z >= Real(0) ? psi(z, a, b) : (a * a + b * b) / Real(12) + z * z - psi(-z, a, b);
-  return p + z * phi_signed(z, a, b);
+  const TrapMoments<Real> m = trap_moments(std::fabs(z), a, b);
+  const Real psi = z >= Real(0) ? m.psi : (a * a + b * b) / Real(12) + z * z - m.psi;
+  return psi + z * (m.phi + std::max(-z, Real(0)));
 }
 template <class Real>
-Real step_moment(Real z, Real a, Real b) { return phi_signed(z, a, b) + z * survival_signed(z, a, b); }
+Real step_moment(Real z, Real a, Real b) {
+  const TrapMoments<Real> m = trap_moments(std::fabs(z), a, b);
+  return m.phi + std::max(-z, Real(0)) + z * (z >= Real(0) ? m.surv : Real(1) - m.surv);
+}
 template <class Real>
 Real regression(Real ma, Real mb, Real la, Real lb) {
   const Real v = la * la + lb * lb;

@@ -50,27 +50,49 @@ void add_axis(const std::vector<double>& angles_deg, double range_deg, LidAtlas&
   lut_scale = scale;
 }
 
+// The model's table as the far rule sees it (docs/direct.md): 0 outside the measured gamma
+// range, slopes per degree of the angle, and the signed slope changes (kinks) at the nodes.
+// One definition for the atlas's kink channels and the curvature tables.
+struct LitTable {
+  const Photometry& p;
+  std::size_t nc, ng, lit_lo = 0, lit_hi;
+
+  explicit LitTable(const Photometry& photometry)
+      : p(photometry), nc(photometry.c_deg.size()), ng(photometry.gamma_deg.size()), lit_hi(ng - 1) {
+    for (std::size_t j = 0; j < ng; ++j) {
+      if (p.gamma_deg[j] == p.measured_gamma_deg[0]) lit_lo = j;
+      if (p.gamma_deg[j] == p.measured_gamma_deg[1]) lit_hi = j;
+    }
+  }
+  double I(std::size_t ic, std::size_t ig) const { return ig < lit_lo || ig > lit_hi ? 0.0 : p.candela[ic * ng + ig]; }
+  /// Slope of gamma interval j (nodes j, j+1) in plane ic; 0 across a range end (the step).
+  double slope_g(std::size_t ic, std::size_t j) const {
+    if (j < lit_lo || j + 1 > lit_hi) return 0.0;
+    return (I(ic, j + 1) - I(ic, j)) / (p.gamma_deg[j + 1] - p.gamma_deg[j]);
+  }
+  /// Slope of C interval ic (planes ic, ic+1) at gamma node j.
+  double slope_c(std::size_t ic, std::size_t j) const {
+    return (I(ic + 1, j) - I(ic, j)) / (p.c_deg[ic + 1] - p.c_deg[ic]);
+  }
+  /// Slope change in C at plane ic (360 is C = 0 again) and gamma node j; 0 for one plane.
+  double kink_c(std::size_t ic, std::size_t j) const {
+    if (nc <= 2) return 0.0;
+    const std::size_t plane = ic % (nc - 1);
+    return slope_c(plane, j) - slope_c(plane == 0 ? nc - 2 : plane - 1, j);
+  }
+};
+
 // The curvature tables of one distribution (kernels/luxgrid_types.h, LG_CURV_*), appended to
 // the angle buffer. Slopes are per degree of the angle; outside the measured gamma range the
 // intensity is 0 (slope 0), and the step at each end of that range is kept apart (jump_lo/hi).
 void add_curvature_tables(const Photometry& p, LidAtlas& atlas, lg_lid& L) {
-  const std::size_t nc = p.c_deg.size(), ng = p.gamma_deg.size();
+  const LitTable table(p);
+  const std::size_t nc = table.nc, ng = table.ng, lit_lo = table.lit_lo, lit_hi = table.lit_hi;
   const auto& g = p.gamma_deg;
   const auto& c = p.c_deg;
   constexpr double k_deg = 3.14159265358979323846 / 180.0;
-  std::size_t lit_lo = 0, lit_hi = ng - 1;
-  for (std::size_t j = 0; j < ng; ++j) {
-    if (g[j] == p.measured_gamma_deg[0]) lit_lo = j;
-    if (g[j] == p.measured_gamma_deg[1]) lit_hi = j;
-  }
-  const auto I = [&](std::size_t ic, std::size_t ig) {
-    return ig < lit_lo || ig > lit_hi ? 0.0 : p.candela[ic * ng + ig];
-  };
-  // Slope of gamma interval j (nodes j, j+1) in plane ic; 0 across a range end (the step).
-  const auto slope_g = [&](std::size_t ic, std::size_t j) {
-    if (j < lit_lo || j + 1 > lit_hi) return 0.0;
-    return (I(ic, j + 1) - I(ic, j)) / (g[j + 1] - g[j]);
-  };
+  const auto I = [&](std::size_t ic, std::size_t ig) { return table.I(ic, ig); };
+  const auto slope_g = [&](std::size_t ic, std::size_t j) { return table.slope_g(ic, j); };
   L.curv = static_cast<cl_int>(atlas.angles.size());
   atlas.angles.resize(atlas.angles.size() + static_cast<std::size_t>(LG_CURV_SIZE(nc, ng)), 0.0f);
   float* t = atlas.angles.data() + L.curv;
@@ -114,11 +136,7 @@ void add_curvature_tables(const Photometry& p, LidAtlas& atlas, lg_lid& L) {
   // gamma nodes the slope change is linear in gamma, so over the interval [g_j, g_j+1] it is at
   // most the larger end, and sin(gamma) at least the smaller end (sin is concave); an interval
   // at a pole where the change vanishes grows linearly from it, so its ratio is the other end's.
-  const auto slope_c = [&](std::size_t ic, std::size_t j) { return (I(ic + 1, j) - I(ic, j)) / (c[ic + 1] - c[ic]); };
-  const auto kink_c = [&](std::size_t ic, std::size_t j) {
-    const std::size_t left = ic == 0 ? nc - 2 : ic - 1;
-    return std::fabs(slope_c(ic % (nc - 1), j) - slope_c(left, j));
-  };
+  const auto kink_c = [&](std::size_t ic, std::size_t j) { return std::fabs(table.kink_c(ic, j)); };
   const double min_sin = std::sin(0.25 * k_deg);
   const auto interval_kink_c = [&](std::size_t ic, std::size_t j) {  // interval j..j+1
     const double k0 = kink_c(ic, j), k1 = kink_c(ic, j + 1);
@@ -212,21 +230,8 @@ LidAtlas build_lid_atlas(const std::vector<const Photometry*>& distributions, in
   for (std::size_t k = 0; k < distributions.size(); ++k) {
     const Photometry* p = distributions[k];
     const lg_lid& L = atlas.lids[k];
-    const auto ng = static_cast<std::size_t>(L.n_gamma), nc = static_cast<std::size_t>(L.n_c);
-    std::size_t lit_lo = 0, lit_hi = ng - 1;
-    for (std::size_t j = 0; j < ng; ++j) {
-      if (p->gamma_deg[j] == p->measured_gamma_deg[0]) lit_lo = j;
-      if (p->gamma_deg[j] == p->measured_gamma_deg[1]) lit_hi = j;
-    }
-    // The model's intensity at the nodes: 0 outside the measured range.
-    const auto I = [&](std::size_t ic, std::size_t ig) { return ig < lit_lo || ig > lit_hi ? 0.0 : p->candela[ic * ng + ig]; };
-    const auto slope_g = [&](std::size_t ic, std::size_t j) {  // interval j..j+1, 0 across a range end
-      if (j < lit_lo || j + 1 > lit_hi) return 0.0;
-      return (I(ic, j + 1) - I(ic, j)) / (p->gamma_deg[j + 1] - p->gamma_deg[j]);
-    };
-    const auto slope_c = [&](std::size_t ic, std::size_t j) {
-      return (I(ic + 1, j) - I(ic, j)) / (p->c_deg[ic + 1] - p->c_deg[ic]);
-    };
+    const LitTable table(*p);
+    const std::size_t ng = table.ng, nc = table.nc;
     for (std::size_t ic = 0; ic < nc; ++ic) {
       for (std::size_t ig = 0; ig < ng; ++ig) {
         float* t = atlas.texels.data() + 4 * ((static_cast<std::size_t>(L.atlas_y) + ig) * static_cast<std::size_t>(width) +
@@ -234,8 +239,8 @@ LidAtlas build_lid_atlas(const std::vector<const Photometry*>& distributions, in
         t[0] = static_cast<float>(p->candela[ic * ng + ig]);
         // Slope changes at the node (0 at the poles, where the far rule does not use them).
         const std::size_t plane = ic % (nc - 1);
-        t[1] = ig == 0 || ig + 1 == ng ? 0.0f : static_cast<float>(slope_g(plane, ig) - slope_g(plane, ig - 1));
-        t[2] = nc <= 2 ? 0.0f : static_cast<float>(slope_c(plane, ig) - slope_c(plane == 0 ? nc - 2 : plane - 1, ig));
+        t[1] = ig == 0 || ig + 1 == ng ? 0.0f : static_cast<float>(table.slope_g(plane, ig) - table.slope_g(plane, ig - 1));
+        t[2] = static_cast<float>(table.kink_c(ic, ig));
       }
     }
   }
