@@ -51,6 +51,12 @@ LG_INLINE bool lg_is_near(float s, float r2) {
   return s * s >= (LG_NEAR_FIELD_RATIO * LG_NEAR_FIELD_RATIO) * r2;
 }
 
+/* The same with the entry's own ratio (lg_near_ratio): the far and refine passes' choice. */
+LG_INLINE bool lg_is_near_of(LG_LUM_SPACE const lg_luminaire* lum, float s, float r2) {
+  const float ratio = lg_near_ratio(lum);
+  return s * s >= (ratio * ratio) * r2;
+}
+
 /* Prefix-table sum over the bins of [lo, hi] (C, in degrees, may wrap around 360). */
 LG_INLINE float lg_curv_c_sum(__global const float* pc, float lo, float hi) {
   if (hi - lo >= 360.0f) return pc[LG_CURV_C_BINS];
@@ -229,10 +235,10 @@ LG_INLINE void lg_angle_derivatives(float3 ld, float3 w, float r, float sin_g, f
  * With need_split, *split gets the worst case per axis for sub-cells (lg_direct_refine's
  * adaptive parts use it; 0 otherwise, where the worst-case bound is not needed). Both bounds
  * and *split are times the geometric factor: lux per candela scale. */
-LG_INLINE float lg_far_illuminance(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, LG_LID_TABLE_PARAM,
-                                   __global const float* angles, __global const int* luts, float3 centre, float3 u,
-                                   float3 v, float3 n, float du, float dv, bool need_split, float* screen, float4* split,
-                                   bool* modelled) {
+LG_INLINE float lg_far_table_illuminance(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, LG_LID_TABLE_PARAM,
+                                         __global const float* angles, __global const int* luts, float3 centre, float3 u,
+                                         float3 v, float3 n, float du, float dv, bool need_split, float* screen,
+                                         float4* split, bool* modelled) {
   const float3 d = centre - lum->position.xyz;
   const float h = fmax(-dot(d, n), 0.0f); /* 0 when the source is behind the face */
   const float r2 = dot(d, d);
@@ -394,6 +400,27 @@ LG_INLINE float lg_far_illuminance(LG_LUM_SPACE const lg_luminaire* lum, lg_lid 
   return geometric * (mean * mean_i + cov);
 }
 
+/* lg_far_table_illuminance times the part's share toward the cell centre (1 for a point
+ * source and a flat opening). A part's share changes across a cell only near the opening,
+ * where the cells are refined for the near field. */
+LG_INLINE float lg_far_illuminance(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, LG_LID_TABLE_PARAM,
+                                   __global const float* angles, __global const int* luts, float3 centre, float3 u,
+                                   float3 v, float3 n, float du, float dv, bool need_split, float* screen, float4* split,
+                                   bool* modelled) {
+  const float k = lg_part_share(lum, lg_to_local(lum, centre));
+  if (k <= 0.0f) {
+    *screen = 0.0f;
+    *split = (float4)(0.0f);
+    *modelled = true;
+    return 0.0f;
+  }
+  const float value = lg_far_table_illuminance(lum, L, LG_LID_TABLE_ARGS, angles, luts, centre, u, v, n, du, dv, need_split,
+                                               screen, split, modelled);
+  *screen *= k;
+  *split *= k;
+  return k * value;
+}
+
 /* Mean illuminance of the cell with corner `corner` over n_u x n_v sub-cells weighted by their
  * exact solid angle (without the luminaire's candela scale). */
 LG_INLINE float lg_subcell_illuminance(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, LG_LID_TABLE_PARAM,
@@ -413,7 +440,8 @@ LG_INLINE float lg_subcell_illuminance(LG_LUM_SPACE const lg_luminaire* lum, lg_
       const float x0 = (float)i * sx - a;
       const float omega = lg_rectangle_solid_angle(x0, x0 + sx, y0, y0 + sy, h);
       const float3 p = foot + (x0 + 0.5f * sx) * u + (y0 + 0.5f * sy) * v;
-      flux_per_cd += lg_intensity(L, LG_LID_TABLE_ARGS, angles, luts, lg_to_local(lum, p)) * omega;
+      const float3 ld = lg_to_local(lum, p);
+      flux_per_cd += lg_intensity(L, LG_LID_TABLE_ARGS, angles, luts, ld) * lg_part_share(lum, ld) * omega;
     }
   }
   return flux_per_cd / (du * dv);
@@ -530,17 +558,22 @@ __kernel void lg_direct_far(__constant const lg_face* faces, LG_LUM_SPACE const 
   const float3 u = F.u_axis.xyz, v = F.v_axis.xyz;
   const float3 centre = lg_cell_corner(F, t) + (0.5f * F.du) * u + (0.5f * F.dv) * v;
   const float s = fmax(F.du, F.dv);
+  const float reach = 0.5f * (F.du + F.dv);
   float e = 0.0f, err = 0.0f;
-  for (int k = 0; k < luminaire_count; ++k) {
-    float screen;
-    float4 split;
-    bool modelled;
-    const float value = lg_far_illuminance(&lums[k], lids[lums[k].lid], LG_LID_TABLE_ARGS, angles, luts, centre, u, v,
-                                           F.normal.xyz, F.du, F.dv, false, &screen, &split, &modelled);
-    const float3 d = centre - lums[k].position.xyz;
-    const bool near = lg_is_near(s, dot(d, d));
-    e += near ? 0.0f : lums[k].position.w * value;
-    err += (near || !modelled) ? INFINITY : lums[k].position.w * screen;
+  for (int b = 0; b < luminaire_count; b += lums[b].block) {
+    if (!lg_in_band(&lums[b], centre)) continue;
+    for (int k = b; k < b + lums[b].block; ++k) {
+      if (lg_faces_away(&lums[k], centre, reach)) continue;
+      float screen;
+      float4 split;
+      bool modelled;
+      const float value = lg_far_illuminance(&lums[k], lids[lums[k].lid], LG_LID_TABLE_ARGS, angles, luts, centre, u, v,
+                                             F.normal.xyz, F.du, F.dv, false, &screen, &split, &modelled);
+      const float3 d = centre - lums[k].position.xyz;
+      const bool near = lg_is_near_of(&lums[k], s, dot(d, d));
+      e += near ? 0.0f : lums[k].position.w * value;
+      err += (near || !modelled) ? INFINITY : lums[k].position.w * screen;
+    }
   }
   direct_lux[t] = e;
   bound_lux[t] = err;
@@ -666,127 +699,158 @@ __kernel void lg_direct_far8(__constant const lg_face* faces, LG_LUM_SPACE const
   const float8 cy = F.origin.y + su * F.u_axis.y + sv * F.v_axis.y;
   const float8 cz = F.origin.z + su * F.u_axis.z + sv * F.v_axis.z;
   const float s = fmax(F.du, F.dv);
-  const float near_r2 = s * s / (LG_NEAR_FIELD_RATIO * LG_NEAR_FIELD_RATIO);
+  const float reach = 0.5f * (F.du + F.dv);
   float8 e = 0.0f, err = 0.0f;
-  for (int k = 0; k < luminaire_count; ++k) {
-    LG_LUM_SPACE const lg_luminaire* lum = &lums[k];
-    const lg_lid L = lids[lum->lid];
-    const float8 dx = cx - lum->position.x, dy = cy - lum->position.y, dz = cz - lum->position.z;
-    const float8 h = fmax(-(dx * F.normal.x + dy * F.normal.y + dz * F.normal.z), 0.0f);
-    const float8 r2 = dx * dx + dy * dy + dz * dz;
-    const float8 inv_r = rsqrt(r2);
-    const float8 a = dx * F.u_axis.x + dy * F.u_axis.y + dz * F.u_axis.z;
-    const float8 b = dx * F.v_axis.x + dy * F.v_axis.y + dz * F.v_axis.z;
-    const float8 mean = 1.0f + (F.du * F.du * (5.0f * a * a - r2) + F.dv * F.dv * (5.0f * b * b - r2)) / (8.0f * r2 * r2);
-    const float8 lx = lum->to_local0.x * dx + lum->to_local0.y * dy + lum->to_local0.z * dz;
-    const float8 ly = lum->to_local1.x * dx + lum->to_local1.y * dy + lum->to_local1.z * dz;
-    const float8 lz = lum->to_local2.x * dx + lum->to_local2.y * dy + lum->to_local2.z * dz;
-    const float8 gamma = lg_atan2_8(sqrt(lx * lx + ly * ly), -lz) * LG_RAD_TO_DEG;
-    float8 c = lg_atan2_8(ly, lx) * LG_RAD_TO_DEG;
-    c = select(c, c + 360.0f, c < 0.0f);
-    int8 ic, ig;
-    float8 tc, tg;
-    lg_locate8(angles + L.c_angles, L.n_c, luts + L.c_lut, L.c_lut_size, L.c_lut_scale, L.c_inv_step, c, &ic, &tc);
-    lg_locate8(angles + L.g_angles, L.n_gamma, luts + L.g_lut, L.g_lut_size, L.g_lut_scale, L.g_inv_step, gamma, &ig, &tg);
-    {
-      const int8 at_end = (gamma == L.g_lit_hi) & (ig > 0) & (tg <= 0.0f);
-      ig = select(ig, ig - 1, at_end);
-      tg = select(tg, (float8)(1.0f), at_end);
+  for (int b = 0; b < luminaire_count; b += lums[b].block) {
+    /* The band of each lane's centre; the block runs when any lane uses it. */
+    int8 in_band = (int8)(-1);
+    if (!(lums[b].extent.w <= 0.0f && lums[b].facing.w == INFINITY)) {
+      float cxs[8], cys[8], czs[8];
+      int bands[8];
+      vstore8(cx, 0, cxs);
+      vstore8(cy, 0, cys);
+      vstore8(cz, 0, czs);
+      for (int j = 0; j < 8; ++j) bands[j] = lg_in_band(&lums[b], (float3)(cxs[j], cys[j], czs[j])) ? -1 : 0;
+      in_band = vload8(0, bands);
     }
-    float8 i00, i10, i01, i11, kg0, kg1, kc0, kc1;
-    lg_fetch8(L, LG_LID_TABLE_ARGS, ic, tc, ig, tg, &i00, &i10, &i01, &i11, &kg0, &kg1, &kc0, &kc1);
-    const float8 low = i00 + (i10 - i00) * tc, high = i01 + (i11 - i01) * tc;
-    const int8 lit = (gamma >= L.g_lit_lo) & (gamma <= L.g_lit_hi);
-    const float8 centre_i = select((float8)(0.0f), low + (high - low) * tg, lit);
-    const float8 geometric = h * inv_r * inv_r * inv_r;
-    const float3 eu = (float3)(dot(lum->to_local0.xyz, F.u_axis.xyz), dot(lum->to_local1.xyz, F.u_axis.xyz),
-                               dot(lum->to_local2.xyz, F.u_axis.xyz));
-    const float3 ev = (float3)(dot(lum->to_local0.xyz, F.v_axis.xyz), dot(lum->to_local1.xyz, F.v_axis.xyz),
-                               dot(lum->to_local2.xyz, F.v_axis.xyz));
-    const float8 wc = L.c_inv_step > 0.0f ? (float8)(1.0f / L.c_inv_step)
-                                          : lg_gather8(angles + L.c_angles + 1, ic) - lg_gather8(angles + L.c_angles, ic);
-    const float8 wg = L.g_inv_step > 0.0f ? (float8)(1.0f / L.g_inv_step)
-                                          : lg_gather8(angles + L.g_angles + 1, ig) - lg_gather8(angles + L.g_angles, ig);
-    /* lg_far_illuminance's corrections (same operations, lane by lane); where they do not hold
-     * the bound is infinite, so that lg_direct_refine takes the texel. */
-    __global const float* t = angles + L.curv;
-    const float8 sin_raw = sqrt(lx * lx + ly * ly) * inv_r;
-    const float8 sin_g = fmax(sin_raw, 1e-6f);
-    float8 gu1, gu2, cu1, cu2, gv1, gv2, cv1, cv2, guv, cuv;
-    lg_angle_derivatives8(lx, ly, lz, inv_r, sin_g, eu, ev, &gu1, &gu2, &cu1, &cu2, &gv1, &gv2, &cv1, &cv2, &guv, &cuv);
-    const float8 Gu = gu1 * (F.du * LG_RAD_TO_DEG), Gv = gv1 * (F.dv * LG_RAD_TO_DEG);
-    const float8 Cu = cu1 * (F.du * LG_RAD_TO_DEG), Cv = cv1 * (F.dv * LG_RAD_TO_DEG);
-    const float8 aGu = fabs(Gu), aGv = fabs(Gv), aCu = fabs(Cu), aCv = fabs(Cv);
-    const float8 span_g = aGu + aGv, span_c = aCu + aCv;
-    const float8 lo = gamma - 0.5f * span_g, hi = gamma + 0.5f * span_g;
-    const float dudu = F.du * F.du, dudv = F.du * F.dv, dvdv = F.dv * F.dv;
-    const float8 eps_g = LG_RAD_TO_DEG * ((fabs(gu2) * dudu + fabs(gv2) * dvdv) * (1.0f / 12.0f) + 0.25f * fabs(guv) * dudv);
-    const float8 eps_c = LG_RAD_TO_DEG * ((fabs(cu2) * dudu + fabs(cv2) * dvdv) * (1.0f / 12.0f) + 0.25f * fabs(cuv) * dudv);
-    const float8 node0 = gamma - tg * wg, node1 = node0 + wg;
-    const float8 tie = 1e-4f * wg;
-    const int8 hi_at1 = L.jump_hi > 0.0f ? fabs(node1 - L.g_lit_hi) < tie : (int8)(0);
-    const int8 hi_at0 = L.jump_hi > 0.0f ? fabs(node0 - L.g_lit_hi) < tie : (int8)(0);
-    const int8 lo_at0 = L.jump_lo > 0.0f ? fabs(node0 - L.g_lit_lo) < tie : (int8)(0);
-    const int8 lo_at1 = L.jump_lo > 0.0f ? fabs(node1 - L.g_lit_lo) < tie : (int8)(0);
-    const int8 holds = (sin_raw > 1e-6f) & (lo > 0.0f) & (hi < 180.0f) & (0.5f * span_g + eps_g < t[LG_CURV_MIN_STEP]) &
-                       (L.n_c <= 2 ? (int8)(-1) : (0.5f * span_c + eps_c < t[LG_CURV_MIN_STEP + 1])) &
-                       (lit | ((gamma > L.g_lit_hi) & hi_at0) | ((gamma < L.g_lit_lo) & lo_at1));
-    const int8 dark = ~lit & ((hi < L.g_lit_lo) | (lo > L.g_lit_hi));
-    const float8 slope_g = (high - low) / wg;
-    const float8 slope_c = ((i10 - i00) * (1.0f - tg) + (i11 - i01) * tg) / wc;
-    const float8 twist = ((i11 - i01) - (i10 - i00)) / (wc * wg);
-    const float8 z0 = tg * wg, z1 = (1.0f - tg) * wg;
-    const float8 shift_g = (LG_RAD_TO_DEG / 24.0f) * (dudu * gu2 + dvdv * gv2);
-    const float8 shift_c = (LG_RAD_TO_DEG / 24.0f) * (dudu * cu2 + dvdv * cv2);
-    const lg_trap8 Tg = lg_trap8_of(aGu, aGv), Tc = lg_trap8_of(aCu, aCv);
-    const float8 pg0 = lg_trap8_phi(Tg, z0 + shift_g), pg1 = lg_trap8_phi(Tg, z1 - shift_g);
-    const float8 pc0 = lg_trap8_phi(Tc, tc * wc + shift_c), pc1 = lg_trap8_phi(Tc, (1.0f - tc) * wc - shift_c);
-    const float8 lit_mean = centre_i + slope_g * shift_g + slope_c * shift_c + twist * (Gu * Cu + Gv * Cv) * (1.0f / 12.0f) +
-                            kg0 * pg0 + kg1 * pg1 + kc0 * pc0 + kc1 * pc1;
-    /* The step: taken away inside the range, the lit sliver alone outside it. */
-    const float8 step_in = select(select((float8)(0.0f), low, lo_at0), high, hi_at1);
-    const float8 z_in = select(select((float8)(0.0f), z0 + shift_g, lo_at0), z1 - shift_g, hi_at1);
-    const float8 step_out = select(high, low, hi_at0);
-    const float8 z_out = select(z1 - shift_g, z0 + shift_g, hi_at0);
-    const float8 step = select(step_out, step_in, lit);
-    const float8 step_z = select(z_out, z_in, lit);
-    const int8 hi_step = select(hi_at0, hi_at1, lit);
-    const int planar_hi = fabs(L.g_lit_hi - 90.0f) < 1e-4f, planar_lo = fabs(L.g_lit_lo - 90.0f) < 1e-4f;
-    const int8 planar = select((int8)(planar_lo ? -1 : 0), (int8)(planar_hi ? -1 : 0), hi_step);
-    const float8 az = fabs(eu.z) * F.du, bz = fabs(ev.z) * F.dv;
-    const lg_trap8 Tp = lg_trap8_of(az, bz);
-    const float8 beyond_plane = lg_trap8_survival(Tp, select(lz, -lz, hi_step));
-    const float8 surv = select(lg_trap8_survival(Tg, step_z), select(1.0f - beyond_plane, beyond_plane, lit), planar);
-    const float8 mean_i = select(step_out * surv + select(kg1 * pg1, kg0 * pg0, hi_at0), lit_mean - step_in * surv, lit);
-    const float8 mu = -3.0f * a * F.du * inv_r * inv_r, mv = -3.0f * b * F.dv * inv_r * inv_r;
-    const float8 k_g = lg_regression8(mu, mv, Gu, Gv), k_c = lg_regression8(mu, mv, Cu, Cv);
-    const float8 rg0 = lg_trap8_ramp(Tg, z0 + shift_g), rg1 = lg_trap8_ramp(Tg, z1 - shift_g);
-    const float8 lit_cov = (1.0f / 12.0f) * ((slope_g * Gu + slope_c * Cu) * mu + (slope_g * Gv + slope_c * Cv) * mv) +
-                           k_g * (kg1 * rg1 - kg0 * rg0) +
-                           k_c * (kc1 * lg_trap8_ramp(Tc, (1.0f - tc) * wc - shift_c) - kc0 * lg_trap8_ramp(Tc, tc * wc + shift_c));
-    const float8 k_p = lg_regression8(mu, mv, (float8)(eu.z * F.du), (float8)(ev.z * F.dv));
-    const float8 beyond_m = select(-k_p, k_p, hi_step) * lg_trap8_step(Tp, select(lz, -lz, hi_step));
-    const float8 side = select(select((float8)(1.0f), (float8)(-1.0f), hi_at0), select((float8)(-1.0f), (float8)(1.0f), hi_at1), lit);
-    const float8 region = select(side * k_g * lg_trap8_step(Tg, step_z), select(-beyond_m, beyond_m, lit), planar);
-    const float8 cov = select(select(k_g * kg1 * rg1, -k_g * kg0 * rg0, hi_at0), lit_cov, lit) + select(step, -step, lit) * region;
-    const float8 q = (F.du + F.dv) * inv_r;
-    const float8 half_g = 0.5f * span_g + eps_g + fabs(shift_g), half_c = 0.5f * span_c + eps_c + fabs(shift_c);
-    const float8 kinks_g = select((float8)(0.0f), fabs(kg0), z0 < half_g) + select((float8)(0.0f), fabs(kg1), z1 < half_g);
-    const float8 kinks_c = select((float8)(0.0f), fabs(kc0), tc * wc < half_c) +
-                           select((float8)(0.0f), fabs(kc1), (1.0f - tc) * wc < half_c);
-    const float8 hi_g = fmax(aGu, aGv);
-    const float8 step_left = select((float8)(0.0f), fabs(step) * select((float8)(1.0f), fmin(eps_g / hi_g, 1.0f), hi_g > 0.0f),
-                                    (fabs(step_z) < half_g) & ~planar);
-    const float8 curv_g = LG_RAD_TO_DEG * (fabs(gu2) * dudu + fabs(gv2) * dvdv + fabs(guv) * dudv);
-    const float8 curv_c = LG_RAD_TO_DEG * (fabs(cu2) * dudu + fabs(cv2) * dvdv + fabs(cuv) * dudv);
-    const float8 left = 0.02f * (kinks_g * curv_g + kinks_c * curv_c) + step_left +
-                        0.25f * q * (fabs(kg0) * pg0 + fabs(kg1) * pg1 + fabs(kc0) * pc0 + fabs(kc1) * pc1 + fabs(step) * surv) +
-                        q * q * (fabs(slope_g) * eps_g + fabs(slope_c) * eps_c);
-    const float8 value = select(select(centre_i * geometric * mean, geometric * (mean * mean_i + cov), holds), (float8)(0.0f), dark);
-    const float8 bound = select(select((float8)(INFINITY), fabs(geometric * mean) * left, holds), (float8)(0.0f), dark);
-    const int8 near = r2 <= near_r2;
-    e += select(lum->position.w * value, (float8)(0.0f), near);
-    err += select(lum->position.w * bound, (float8)(INFINITY), near);
+    if (!any(in_band & valid)) continue;
+    const float ratio = lg_near_ratio(&lums[b]);
+    const float near_r2 = s * s / (ratio * ratio);
+    for (int k = b; k < b + lums[b].block; ++k) {
+      LG_LUM_SPACE const lg_luminaire* lum = &lums[k];
+      const lg_lid L = lids[lum->lid];
+      const float8 dx = cx - lum->position.x, dy = cy - lum->position.y, dz = cz - lum->position.z;
+      {
+        const float8 ahead = dx * lum->facing.x + dy * lum->facing.y + dz * lum->facing.z;
+        if (!any((ahead >= -reach) & in_band & valid)) continue;
+      }
+      const float8 h = fmax(-(dx * F.normal.x + dy * F.normal.y + dz * F.normal.z), 0.0f);
+      const float8 r2 = dx * dx + dy * dy + dz * dz;
+      const float8 inv_r = rsqrt(r2);
+      const float8 a = dx * F.u_axis.x + dy * F.u_axis.y + dz * F.u_axis.z;
+      const float8 b = dx * F.v_axis.x + dy * F.v_axis.y + dz * F.v_axis.z;
+      const float8 mean = 1.0f + (F.du * F.du * (5.0f * a * a - r2) + F.dv * F.dv * (5.0f * b * b - r2)) / (8.0f * r2 * r2);
+      const float8 lx = lum->to_local0.x * dx + lum->to_local0.y * dy + lum->to_local0.z * dz;
+      const float8 ly = lum->to_local1.x * dx + lum->to_local1.y * dy + lum->to_local1.z * dz;
+      const float8 lz = lum->to_local2.x * dx + lum->to_local2.y * dy + lum->to_local2.z * dz;
+      const float8 gamma = lg_atan2_8(sqrt(lx * lx + ly * ly), -lz) * LG_RAD_TO_DEG;
+      float8 c = lg_atan2_8(ly, lx) * LG_RAD_TO_DEG;
+      c = select(c, c + 360.0f, c < 0.0f);
+      int8 ic, ig;
+      float8 tc, tg;
+      lg_locate8(angles + L.c_angles, L.n_c, luts + L.c_lut, L.c_lut_size, L.c_lut_scale, L.c_inv_step, c, &ic, &tc);
+      lg_locate8(angles + L.g_angles, L.n_gamma, luts + L.g_lut, L.g_lut_size, L.g_lut_scale, L.g_inv_step, gamma, &ig, &tg);
+      {
+        const int8 at_end = (gamma == L.g_lit_hi) & (ig > 0) & (tg <= 0.0f);
+        ig = select(ig, ig - 1, at_end);
+        tg = select(tg, (float8)(1.0f), at_end);
+      }
+      float8 i00, i10, i01, i11, kg0, kg1, kc0, kc1;
+      lg_fetch8(L, LG_LID_TABLE_ARGS, ic, tc, ig, tg, &i00, &i10, &i01, &i11, &kg0, &kg1, &kc0, &kc1);
+      const float8 low = i00 + (i10 - i00) * tc, high = i01 + (i11 - i01) * tc;
+      const int8 lit = (gamma >= L.g_lit_lo) & (gamma <= L.g_lit_hi);
+      const float8 centre_i = select((float8)(0.0f), low + (high - low) * tg, lit);
+      const float8 geometric = h * inv_r * inv_r * inv_r;
+      const float3 eu = (float3)(dot(lum->to_local0.xyz, F.u_axis.xyz), dot(lum->to_local1.xyz, F.u_axis.xyz),
+                                 dot(lum->to_local2.xyz, F.u_axis.xyz));
+      const float3 ev = (float3)(dot(lum->to_local0.xyz, F.v_axis.xyz), dot(lum->to_local1.xyz, F.v_axis.xyz),
+                                 dot(lum->to_local2.xyz, F.v_axis.xyz));
+      const float8 wc = L.c_inv_step > 0.0f ? (float8)(1.0f / L.c_inv_step)
+                                            : lg_gather8(angles + L.c_angles + 1, ic) - lg_gather8(angles + L.c_angles, ic);
+      const float8 wg = L.g_inv_step > 0.0f ? (float8)(1.0f / L.g_inv_step)
+                                            : lg_gather8(angles + L.g_angles + 1, ig) - lg_gather8(angles + L.g_angles, ig);
+      /* lg_far_illuminance's corrections (same operations, lane by lane); where they do not hold
+       * the bound is infinite, so that lg_direct_refine takes the texel. */
+      __global const float* t = angles + L.curv;
+      const float8 sin_raw = sqrt(lx * lx + ly * ly) * inv_r;
+      const float8 sin_g = fmax(sin_raw, 1e-6f);
+      float8 gu1, gu2, cu1, cu2, gv1, gv2, cv1, cv2, guv, cuv;
+      lg_angle_derivatives8(lx, ly, lz, inv_r, sin_g, eu, ev, &gu1, &gu2, &cu1, &cu2, &gv1, &gv2, &cv1, &cv2, &guv, &cuv);
+      const float8 Gu = gu1 * (F.du * LG_RAD_TO_DEG), Gv = gv1 * (F.dv * LG_RAD_TO_DEG);
+      const float8 Cu = cu1 * (F.du * LG_RAD_TO_DEG), Cv = cv1 * (F.dv * LG_RAD_TO_DEG);
+      const float8 aGu = fabs(Gu), aGv = fabs(Gv), aCu = fabs(Cu), aCv = fabs(Cv);
+      const float8 span_g = aGu + aGv, span_c = aCu + aCv;
+      const float8 lo = gamma - 0.5f * span_g, hi = gamma + 0.5f * span_g;
+      const float dudu = F.du * F.du, dudv = F.du * F.dv, dvdv = F.dv * F.dv;
+      const float8 eps_g = LG_RAD_TO_DEG * ((fabs(gu2) * dudu + fabs(gv2) * dvdv) * (1.0f / 12.0f) + 0.25f * fabs(guv) * dudv);
+      const float8 eps_c = LG_RAD_TO_DEG * ((fabs(cu2) * dudu + fabs(cv2) * dvdv) * (1.0f / 12.0f) + 0.25f * fabs(cuv) * dudv);
+      const float8 node0 = gamma - tg * wg, node1 = node0 + wg;
+      const float8 tie = 1e-4f * wg;
+      const int8 hi_at1 = L.jump_hi > 0.0f ? fabs(node1 - L.g_lit_hi) < tie : (int8)(0);
+      const int8 hi_at0 = L.jump_hi > 0.0f ? fabs(node0 - L.g_lit_hi) < tie : (int8)(0);
+      const int8 lo_at0 = L.jump_lo > 0.0f ? fabs(node0 - L.g_lit_lo) < tie : (int8)(0);
+      const int8 lo_at1 = L.jump_lo > 0.0f ? fabs(node1 - L.g_lit_lo) < tie : (int8)(0);
+      const int8 holds = (sin_raw > 1e-6f) & (lo > 0.0f) & (hi < 180.0f) & (0.5f * span_g + eps_g < t[LG_CURV_MIN_STEP]) &
+                         (L.n_c <= 2 ? (int8)(-1) : (0.5f * span_c + eps_c < t[LG_CURV_MIN_STEP + 1])) &
+                         (lit | ((gamma > L.g_lit_hi) & hi_at0) | ((gamma < L.g_lit_lo) & lo_at1));
+      const int8 dark = ~lit & ((hi < L.g_lit_lo) | (lo > L.g_lit_hi));
+      const float8 slope_g = (high - low) / wg;
+      const float8 slope_c = ((i10 - i00) * (1.0f - tg) + (i11 - i01) * tg) / wc;
+      const float8 twist = ((i11 - i01) - (i10 - i00)) / (wc * wg);
+      const float8 z0 = tg * wg, z1 = (1.0f - tg) * wg;
+      const float8 shift_g = (LG_RAD_TO_DEG / 24.0f) * (dudu * gu2 + dvdv * gv2);
+      const float8 shift_c = (LG_RAD_TO_DEG / 24.0f) * (dudu * cu2 + dvdv * cv2);
+      const lg_trap8 Tg = lg_trap8_of(aGu, aGv), Tc = lg_trap8_of(aCu, aCv);
+      const float8 pg0 = lg_trap8_phi(Tg, z0 + shift_g), pg1 = lg_trap8_phi(Tg, z1 - shift_g);
+      const float8 pc0 = lg_trap8_phi(Tc, tc * wc + shift_c), pc1 = lg_trap8_phi(Tc, (1.0f - tc) * wc - shift_c);
+      const float8 lit_mean = centre_i + slope_g * shift_g + slope_c * shift_c + twist * (Gu * Cu + Gv * Cv) * (1.0f / 12.0f) +
+                              kg0 * pg0 + kg1 * pg1 + kc0 * pc0 + kc1 * pc1;
+      /* The step: taken away inside the range, the lit sliver alone outside it. */
+      const float8 step_in = select(select((float8)(0.0f), low, lo_at0), high, hi_at1);
+      const float8 z_in = select(select((float8)(0.0f), z0 + shift_g, lo_at0), z1 - shift_g, hi_at1);
+      const float8 step_out = select(high, low, hi_at0);
+      const float8 z_out = select(z1 - shift_g, z0 + shift_g, hi_at0);
+      const float8 step = select(step_out, step_in, lit);
+      const float8 step_z = select(z_out, z_in, lit);
+      const int8 hi_step = select(hi_at0, hi_at1, lit);
+      const int planar_hi = fabs(L.g_lit_hi - 90.0f) < 1e-4f, planar_lo = fabs(L.g_lit_lo - 90.0f) < 1e-4f;
+      const int8 planar = select((int8)(planar_lo ? -1 : 0), (int8)(planar_hi ? -1 : 0), hi_step);
+      const float8 az = fabs(eu.z) * F.du, bz = fabs(ev.z) * F.dv;
+      const lg_trap8 Tp = lg_trap8_of(az, bz);
+      const float8 beyond_plane = lg_trap8_survival(Tp, select(lz, -lz, hi_step));
+      const float8 surv = select(lg_trap8_survival(Tg, step_z), select(1.0f - beyond_plane, beyond_plane, lit), planar);
+      const float8 mean_i = select(step_out * surv + select(kg1 * pg1, kg0 * pg0, hi_at0), lit_mean - step_in * surv, lit);
+      const float8 mu = -3.0f * a * F.du * inv_r * inv_r, mv = -3.0f * b * F.dv * inv_r * inv_r;
+      const float8 k_g = lg_regression8(mu, mv, Gu, Gv), k_c = lg_regression8(mu, mv, Cu, Cv);
+      const float8 rg0 = lg_trap8_ramp(Tg, z0 + shift_g), rg1 = lg_trap8_ramp(Tg, z1 - shift_g);
+      const float8 lit_cov = (1.0f / 12.0f) * ((slope_g * Gu + slope_c * Cu) * mu + (slope_g * Gv + slope_c * Cv) * mv) +
+                             k_g * (kg1 * rg1 - kg0 * rg0) +
+                             k_c * (kc1 * lg_trap8_ramp(Tc, (1.0f - tc) * wc - shift_c) - kc0 * lg_trap8_ramp(Tc, tc * wc + shift_c));
+      const float8 k_p = lg_regression8(mu, mv, (float8)(eu.z * F.du), (float8)(ev.z * F.dv));
+      const float8 beyond_m = select(-k_p, k_p, hi_step) * lg_trap8_step(Tp, select(lz, -lz, hi_step));
+      const float8 side = select(select((float8)(1.0f), (float8)(-1.0f), hi_at0), select((float8)(-1.0f), (float8)(1.0f), hi_at1), lit);
+      const float8 region = select(side * k_g * lg_trap8_step(Tg, step_z), select(-beyond_m, beyond_m, lit), planar);
+      const float8 cov = select(select(k_g * kg1 * rg1, -k_g * kg0 * rg0, hi_at0), lit_cov, lit) + select(step, -step, lit) * region;
+      const float8 q = (F.du + F.dv) * inv_r;
+      const float8 half_g = 0.5f * span_g + eps_g + fabs(shift_g), half_c = 0.5f * span_c + eps_c + fabs(shift_c);
+      const float8 kinks_g = select((float8)(0.0f), fabs(kg0), z0 < half_g) + select((float8)(0.0f), fabs(kg1), z1 < half_g);
+      const float8 kinks_c = select((float8)(0.0f), fabs(kc0), tc * wc < half_c) +
+                             select((float8)(0.0f), fabs(kc1), (1.0f - tc) * wc < half_c);
+      const float8 hi_g = fmax(aGu, aGv);
+      const float8 step_left = select((float8)(0.0f), fabs(step) * select((float8)(1.0f), fmin(eps_g / hi_g, 1.0f), hi_g > 0.0f),
+                                      (fabs(step_z) < half_g) & ~planar);
+      const float8 curv_g = LG_RAD_TO_DEG * (fabs(gu2) * dudu + fabs(gv2) * dvdv + fabs(guv) * dudv);
+      const float8 curv_c = LG_RAD_TO_DEG * (fabs(cu2) * dudu + fabs(cv2) * dvdv + fabs(cuv) * dudv);
+      const float8 left = 0.02f * (kinks_g * curv_g + kinks_c * curv_c) + step_left +
+                          0.25f * q * (fabs(kg0) * pg0 + fabs(kg1) * pg1 + fabs(kc0) * pc0 + fabs(kc1) * pc1 + fabs(step) * surv) +
+                          q * q * (fabs(slope_g) * eps_g + fabs(slope_c) * eps_c);
+      float8 value = select(select(centre_i * geometric * mean, geometric * (mean * mean_i + cov), holds), (float8)(0.0f), dark);
+      float8 bound = select(select((float8)(INFINITY), fabs(geometric * mean) * left, holds), (float8)(0.0f), dark);
+      if (lum->share != LG_SHARE_ALL) {
+        float sx[8], sy[8], sz[8], k[8];
+        vstore8(lx, 0, sx);
+        vstore8(ly, 0, sy);
+        vstore8(lz, 0, sz);
+        for (int j = 0; j < 8; ++j) k[j] = lg_part_share(lum, (float3)(sx[j], sy[j], sz[j]));
+        const float8 share = vload8(0, k);
+        value *= share;
+        bound = select(bound * share, (float8)(0.0f), share <= 0.0f);
+      }
+      const int8 near = r2 <= near_r2;
+      const int8 skip = ~in_band | (dx * lum->facing.x + dy * lum->facing.y + dz * lum->facing.z < -reach);
+      e += select(select(lum->position.w * value, (float8)(0.0f), near), (float8)(0.0f), skip);
+      err += select(select(lum->position.w * bound, (float8)(INFINITY), near), (float8)(0.0f), skip);
+    }
   }
   vstore8(select((float8)(0.0f), e, valid), 0, direct_lux + slot0);
   vstore8(select((float8)(0.0f), err, valid), 0, bound_lux + slot0);
@@ -843,8 +907,13 @@ __kernel void lg_direct_refine(__constant const lg_face* faces, LG_LUM_SPACE con
   /* The far values and bounds of the first LG_REFINE_CACHE luminaires are kept for the second
    * pass; beyond that they are computed again. */
   float cached_value[LG_REFINE_CACHE], cached_screen[LG_REFINE_CACHE];
+  const float reach = 0.5f * (F.du + F.dv);
   float root_sum = 0.0f;
   for (int k = 0; k < luminaire_count; ++k) {
+    if (!lg_in_band(&lums[k - lums[k].in_block], centre) || lg_faces_away(&lums[k], centre, reach)) {
+      if (k < LG_REFINE_CACHE) cached_value[k] = 0.0f, cached_screen[k] = 0.0f;
+      continue;
+    }
     float screen;
     float4 split;
     bool modelled;
@@ -855,6 +924,7 @@ __kernel void lg_direct_refine(__constant const lg_face* faces, LG_LUM_SPACE con
   }
   float e = 0.0f;
   for (int k = 0; k < luminaire_count; ++k) {
+    if (!lg_in_band(&lums[k - lums[k].in_block], centre) || lg_faces_away(&lums[k], centre, reach)) continue;
     const lg_lid L = lids[lums[k].lid];
     const float w = lums[k].position.w;
     float far_value, screen;
@@ -870,7 +940,7 @@ __kernel void lg_direct_refine(__constant const lg_face* faces, LG_LUM_SPACE con
     const float share = root_sum > 0.0f ? tol * sqrt(w * screen) / root_sum : 0.0f;
     const float3 d = centre - lums[k].position.xyz;
     /* Only where this luminaire's own bound exceeds its share, or its near field holds the cell. */
-    const bool refine = lg_is_near(s, dot(d, d)) || w * screen > share;
+    const bool refine = lg_is_near_of(&lums[k], s, dot(d, d)) || w * screen > share;
     const float value = refine ? lg_adaptive_illuminance(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, corner, u, v, n,
                                                          F.du, F.dv, w > 0.0f ? share / w : 0.0f)
                                : far_value;

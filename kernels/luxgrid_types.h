@@ -46,6 +46,10 @@ typedef cl_int lg_int;
  * n x n sub-cells with n = min(ceil(LG_SUBCELLS_PER_RATIO * s / r), LG_MAX_SUBCELLS), each
  * weighted by its exact solid angle. */
 #define LG_NEAR_FIELD_RATIO 0.1f
+/* A quadrature point of a luminous opening carries only a share of a smooth area integral whose
+ * own error budget is 2e-3 (host/direct/opening.cpp): its cell mean takes the far rule up to
+ * s/r = 0.25, where the rule's fourth-order remainder is below 1e-3 of its share. */
+#define LG_OPENING_NEAR_RATIO 0.25f
 #define LG_SUBCELLS_PER_RATIO 12.0f
 #define LG_MAX_SUBCELLS 16
 
@@ -101,17 +105,30 @@ typedef struct {
   lg_float band_high_z; /* luminaire-plane height: bottom of the "frieze" band */
 } lg_face;
 
-/* One luminaire instance. */
+/* One emitting point of a luminaire. A point source is one entry. A luminous opening
+ * (host/direct/opening.hpp, docs/direct.md "Luminous openings") is a list of distance bands,
+ * each a block of quadrature points; a kernel takes, for each texel, only the block of the
+ * band that holds the distance e from the cell centre to the opening's bounding box. */
 typedef struct {
-  lg_float4 position;  /* photometric centre (xyz); w = candela scale factor */
-  lg_float4 to_local0; /* rows of R^T (R = Rz*Ry*Rx): local = R^T (p - position) */
-  lg_float4 to_local1;
+  lg_float4 position;  /* the emitting point (xyz); w = candela scale times the point's weight */
+  lg_float4 to_local0; /* rows of R^T (R = Rz*Ry*Rx): local = R^T (p - position); */
+  lg_float4 to_local1; /* the w components: the luminaire's photometric centre (x, y, z) */
   lg_float4 to_local2;
-  lg_int lid;          /* index into the lg_lid table */
-  lg_int pad0;
-  lg_int pad1;
-  lg_int pad2;
+  lg_float4 extent;    /* half sizes of the opening's bounding box (luminaire frame); w: band start e_lo */
+  lg_float4 facing;    /* the part's outward normal (room frame), 0 when it emits both ways; w: band end e_hi */
+  lg_int lid;          /* index into the lg_lid table (the part's own table for boxes and cylinders) */
+  lg_int block;        /* the number of entries in this entry's band */
+  lg_int in_block;     /* this entry's place in its band (the band starts at index - in_block) */
+  lg_int share;        /* LG_SHARE_*: how the part's share of the intensity is found */
 } lg_luminaire;
+
+/* The share of an opening's part in the luminaire's intensity toward d (contract: its area
+ * projected onto a plane normal to d over the whole opening's, among the parts that face d;
+ * kernels/photometric.h, lg_part_share). A flat opening emits both ways with all of it. */
+#define LG_SHARE_ALL 0
+#define LG_SHARE_BOX 1      /* a face of the box with half sizes extent.xyz */
+#define LG_SHARE_CYLINDER 2 /* a cap or a facet of a ring of LG_CYLINDER_FACETS (radius extent.x, half height extent.z) */
+#define LG_CYLINDER_FACETS 12
 
 /* Where one intensity distribution lives on the device (docs/lid-encoding.md).
  * The candela table is a block of the LID atlas image: texel (atlas_x + ic, atlas_y + ig) holds

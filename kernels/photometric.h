@@ -146,4 +146,57 @@ LG_INLINE float3 lg_to_local(LG_LUM_SPACE const lg_luminaire* lum, float3 p) {
   return (float3)(dot(lum->to_local0.xyz, d), dot(lum->to_local1.xyz, d), dot(lum->to_local2.xyz, d));
 }
 
+/* Distance from p to the bounding box of the luminaire's opening (0 inside it). */
+LG_INLINE float lg_opening_distance(LG_LUM_SPACE const lg_luminaire* lum, float3 p) {
+  const float3 d = p - (float3)(lum->to_local0.w, lum->to_local1.w, lum->to_local2.w);
+  const float3 q = (float3)(dot(lum->to_local0.xyz, d), dot(lum->to_local1.xyz, d), dot(lum->to_local2.xyz, d));
+  return length(fmax(fabs(q) - lum->extent.xyz, (float3)(0.0f)));
+}
+
+/* The part's share of the intensity toward the local direction ld (any length): LG_SHARE_*.
+ * Host copy: part_share in host/direct/opening.cpp. */
+LG_INLINE float lg_part_share(LG_LUM_SPACE const lg_luminaire* lum, float3 ld) {
+  if (lum->share == LG_SHARE_ALL) return 1.0f;
+  const float3 f = lum->facing.xyz;
+  const float3 n = (float3)(dot(lum->to_local0.xyz, f), dot(lum->to_local1.xyz, f), dot(lum->to_local2.xyz, f));
+  const float c = dot(n, ld);
+  if (c <= 0.0f) return 0.0f;
+  const float3 h = lum->extent.xyz, a = fabs(ld);
+  if (lum->share == LG_SHARE_BOX) {
+    const float3 areas = (float3)(h.y * h.z, h.x * h.z, h.x * h.y); /* a quarter of each face's area */
+    return dot(areas, fabs(n)) * c / dot(areas, a);
+  }
+  /* The cylinder's ring: facets of width 2 pi r / N and height 2 h.z, facing multiples of 2 pi / N. */
+  const float cap = M_PI_F * h.x * h.x, facet = (2.0f * M_PI_F / LG_CYLINDER_FACETS) * h.x * 2.0f * h.z;
+  float ring = 0.0f;
+  for (int k = 0; k < LG_CYLINDER_FACETS; ++k) {
+    const float phi = (2.0f * M_PI_F / LG_CYLINDER_FACETS) * (float)k;
+    ring += fmax(cos(phi) * ld.x + sin(phi) * ld.y, 0.0f);
+  }
+  return (fabs(n.z) > 0.5f ? cap : facet) * c / (cap * a.z + facet * ring);
+}
+
+/* Whether the entry is a quadrature point of an opening (not a point source). */
+LG_INLINE bool lg_is_opening_point(LG_LUM_SPACE const lg_luminaire* lum) {
+  return !(lum->extent.w <= 0.0f && lum->facing.w == INFINITY);
+}
+
+/* The near-field ratio of the entry (LG_NEAR_FIELD_RATIO, LG_OPENING_NEAR_RATIO). */
+LG_INLINE float lg_near_ratio(LG_LUM_SPACE const lg_luminaire* lum) {
+  return lg_is_opening_point(lum) ? LG_OPENING_NEAR_RATIO : LG_NEAR_FIELD_RATIO;
+}
+
+/* Whether the band that starts at `lum` is the one used at p (a point source: always). */
+LG_INLINE bool lg_in_band(LG_LUM_SPACE const lg_luminaire* lum, float3 p) {
+  if (!lg_is_opening_point(lum)) return true;
+  const float e = lg_opening_distance(lum, p);
+  return e >= lum->extent.w && e < lum->facing.w;
+}
+
+/* Whether a part that emits only to its own side sends nothing to any point within `reach`
+ * of p (its table is 0 behind its plane). */
+LG_INLINE bool lg_faces_away(LG_LUM_SPACE const lg_luminaire* lum, float3 p, float reach) {
+  return dot(lum->facing.xyz, p - lum->position.xyz) < -reach;
+}
+
 #endif

@@ -9,15 +9,19 @@ __kernel void lg_sensors(LG_LUM_SPACE const lg_luminaire* lums, const int lumina
   const float3 p = sensors[i].position.xyz;
   const float3 n = sensors[i].normal.xyz;
   float e = 0.0f;
-  for (int k = 0; k < luminaire_count; ++k) {
-    const float3 to_lum = lums[k].position.xyz - p;
-    const float r2 = dot(to_lum, to_lum);
-    if (r2 <= 0.0f) continue;
-    const float inv_r = rsqrt(r2);
-    const float cos_theta = dot(n, to_lum) * inv_r;
-    if (cos_theta <= 0.0f) continue;
-    const float I = lg_intensity(lids[lums[k].lid], LG_LID_TABLE_ARGS, angles, luts, lg_to_local(&lums[k], p));
-    e += lums[k].position.w * I * cos_theta * inv_r * inv_r;
+  for (int b = 0; b < luminaire_count; b += lums[b].block) {
+    if (!lg_in_band(&lums[b], p)) continue;
+    for (int k = b; k < b + lums[b].block; ++k) {
+      const float3 to_lum = lums[k].position.xyz - p;
+      const float r2 = dot(to_lum, to_lum);
+      if (r2 <= 0.0f) continue;
+      const float inv_r = rsqrt(r2);
+      const float cos_theta = dot(n, to_lum) * inv_r;
+      if (cos_theta <= 0.0f) continue;
+      const float3 ld = lg_to_local(&lums[k], p);
+      const float I = lg_intensity(lids[lums[k].lid], LG_LID_TABLE_ARGS, angles, luts, ld) * lg_part_share(&lums[k], ld);
+      e += lums[k].position.w * I * cos_theta * inv_r * inv_r;
+    }
   }
   sensor_lux[i] = e;
 }

@@ -17,9 +17,9 @@
 namespace luxgrid::detail {
 
 /// True when a cell of larger side s is in the near field of a source at squared distance r2.
+/// ratio: LG_NEAR_FIELD_RATIO, or LG_OPENING_NEAR_RATIO for a quadrature point of an opening.
 template <class Real>
-bool is_near_field(Real s, Real r2) {
-  const Real ratio = static_cast<Real>(LG_NEAR_FIELD_RATIO);
+bool is_near_field(Real s, Real r2, Real ratio = static_cast<Real>(LG_NEAR_FIELD_RATIO)) {
   return s * s >= ratio * ratio * r2;
 }
 

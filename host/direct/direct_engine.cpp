@@ -72,16 +72,68 @@ std::vector<lg_face> make_face_table(const std::array<FaceGrid, k_face_count>& g
   return table;
 }
 
-lg_luminaire make_device_luminaire(const LuminaireInstance& l) {
-  const Mat3 r = rotation_matrix(l.rotation_deg);
+namespace {
+
+lg_luminaire device_entry(const LuminaireInstance& l, const Mat3& r) {
   lg_luminaire d{};
   d.position = to_float4(l.position[0], l.position[1], l.position[2], l.candela_scale);
-  // Rows of R^T are the columns of R.
-  d.to_local0 = to_float4(r[0][0], r[1][0], r[2][0]);
-  d.to_local1 = to_float4(r[0][1], r[1][1], r[2][1]);
-  d.to_local2 = to_float4(r[0][2], r[1][2], r[2][2]);
+  // Rows of R^T are the columns of R; their w components carry the photometric centre.
+  d.to_local0 = to_float4(r[0][0], r[1][0], r[2][0], l.position[0]);
+  d.to_local1 = to_float4(r[0][1], r[1][1], r[2][1], l.position[1]);
+  d.to_local2 = to_float4(r[0][2], r[1][2], r[2][2], l.position[2]);
+  d.extent = to_float4(0, 0, 0, 0);
+  d.facing = to_float4(0, 0, 0, INFINITY);
   d.lid = l.lid;
+  d.block = 1;
   return d;
+}
+
+Vec3 rotate(const Mat3& r, const Vec3& a) {
+  return {r[0][0] * a[0] + r[0][1] * a[1] + r[0][2] * a[2], r[1][0] * a[0] + r[1][1] * a[1] + r[1][2] * a[2],
+          r[2][0] * a[0] + r[2][1] * a[1] + r[2][2] * a[2]};
+}
+
+}  // namespace
+
+std::shared_ptr<const OpeningEmitters> make_opening_emitters(const Photometry& p) {
+  auto e = std::make_shared<OpeningEmitters>();
+  e->model = opening_model(luminous_opening_shape(p));
+  if (e->model.is_point()) return nullptr;
+  e->levels = emitter_levels(e->model);
+  return e;
+}
+
+std::size_t device_entry_count(const LuminaireInstance& l) {
+  if (!l.opening) return 1;
+  std::size_t n = 0;
+  for (const EmitterLevel& level : l.opening->levels) n += level.points.size();
+  return n;
+}
+
+void append_device_luminaires(const LuminaireInstance& l, std::vector<lg_luminaire>& out) {
+  const Mat3 r = rotation_matrix(l.rotation_deg);
+  const lg_luminaire base = device_entry(l, r);
+  if (!l.opening) {
+    out.push_back(base);
+    return;
+  }
+  const OpeningEmitters& o = *l.opening;
+  for (const EmitterLevel& level : o.levels) {
+    const auto block = static_cast<cl_int>(level.points.size());
+    for (std::size_t i = 0; i < level.points.size(); ++i) {
+      const EmitterPoint& p = level.points[i];
+      const OpeningPart& part = o.model.parts[p.part];
+      lg_luminaire d = base;
+      const Vec3 at = rotate(r, p.offset), n = rotate(r, part.normal);
+      d.position = to_float4(l.position[0] + at[0], l.position[1] + at[1], l.position[2] + at[2], l.candela_scale * p.weight);
+      d.extent = to_float4(o.model.half_extent[0], o.model.half_extent[1], o.model.half_extent[2], level.e_lo);
+      d.facing = to_float4(n[0], n[1], n[2], level.e_hi);
+      d.share = part.normal == Vec3{0, 0, 0} ? LG_SHARE_ALL : o.model.share;
+      d.block = block;
+      d.in_block = static_cast<cl_int>(i);
+      out.push_back(d);
+    }
+  }
 }
 
 DirectEngine::DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face_count>& grids,
@@ -222,14 +274,14 @@ void DirectEngine::set_lid_args(cl::Kernel& k, int first) {
 }
 
 void DirectEngine::set_luminaires(const std::vector<LuminaireInstance>& luminaires) {
-  if (luminaires.size() > luminaire_capacity_) {
-    throw InputError("the engine was set up for " + std::to_string(luminaire_capacity_) + " luminaires, got " +
-                     std::to_string(luminaires.size()));
-  }
   luminaires_.clear();
   for (const auto& l : luminaires) {
     if (l.lid < 0 || static_cast<std::size_t>(l.lid) >= atlas_.lids.size()) throw InputError("luminaire photometry index out of range");
-    luminaires_.push_back(make_device_luminaire(l));
+    append_device_luminaires(l, luminaires_);
+  }
+  if (luminaires_.size() > luminaire_capacity_) {
+    throw InputError("the engine was set up for " + std::to_string(luminaire_capacity_) + " emitting points, got " +
+                     std::to_string(luminaires_.size()));
   }
   luminaires_dirty_ = true;
 }

@@ -12,21 +12,43 @@
 #include "host/cl/cl_runtime.hpp"
 #include "host/cl/device_types.hpp"
 #include "host/direct/lid_atlas.hpp"
+#include "host/direct/opening.hpp"
+
+#include <memory>
 
 namespace luxgrid::detail {
 
+/// A luminous opening as the direct stage emits it: the parts and the distance bands with
+/// their quadrature points.
+struct OpeningEmitters {
+  OpeningModel model;
+  std::vector<EmitterLevel> levels;
+};
+
 /// One luminaire as the direct stage sees it.
 struct LuminaireInstance {
+  LuminaireInstance() = default;
+  LuminaireInstance(const Vec3& at, const Vec3& rotation, double scale, int lid_index,
+                    std::shared_ptr<const OpeningEmitters> opening_emitters = nullptr)
+      : position(at), rotation_deg(rotation), candela_scale(scale), lid(lid_index), opening(std::move(opening_emitters)) {}
+
   Vec3 position{0, 0, 0};
   Vec3 rotation_deg{0, 0, 0};
   double candela_scale = 1.0;  ///< multiplies the distribution's candela values
   int lid = 0;                 ///< index into the distributions given to the engine
+  /// The luminous opening; null for a point source.
+  std::shared_ptr<const OpeningEmitters> opening;
 };
 
 /// The per-face table of the flat texel index space (kernels/luxgrid_types.h, lg_face).
 std::vector<lg_face> make_face_table(const std::array<FaceGrid, k_face_count>& grids, double workplane_height,
                                      double luminaire_plane_height);
-lg_luminaire make_device_luminaire(const LuminaireInstance& l);
+/// The luminaire's device entries: one for a point source, else its bands' points in order.
+void append_device_luminaires(const LuminaireInstance& l, std::vector<lg_luminaire>& out);
+/// How many device entries append_device_luminaires writes (fixed for a luminaire whatever its pose).
+std::size_t device_entry_count(const LuminaireInstance& l);
+/// The emitters of the file's luminous opening; null when it is a point.
+std::shared_ptr<const OpeningEmitters> make_opening_emitters(const Photometry& p);
 
 struct DirectRun {
   std::vector<float> direct_lux;                           ///< flat, face table order; initial (no MF)
@@ -46,6 +68,7 @@ struct DirectPathOverride {
 
 class DirectEngine {
  public:
+  /// luminaire_capacity: the device entries that set_luminaires may write (device_entry_count).
   DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face_count>& grids, double workplane_height,
                double luminaire_plane_height, const std::vector<const Photometry*>& distributions,
                std::size_t luminaire_capacity, const DirectPathOverride& path = {});

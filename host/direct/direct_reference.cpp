@@ -45,8 +45,24 @@ struct LumView {
   const float* g_axis = nullptr;
   const LidAtlas* atlas = nullptr;  // its texels (slope changes at the nodes)
   int atlas_x = 0, atlas_y = 0;
+  // The band of an opening's point (lg_in_band, lg_faces_away); a point source: always used.
+  V3<Real> centre{0, 0, 0}, half_extent{0, 0, 0}, facing{0, 0, 0};
+  Real e_lo = 0, e_hi = std::numeric_limits<Real>::infinity();
 
   V3<Real> local(const V3<Real>& d) const { return {row0.dot(d), row1.dot(d), row2.dot(d)}; }
+  bool is_opening_point() const { return !(e_lo <= Real(0) && e_hi == std::numeric_limits<Real>::infinity()); }
+  Real near_ratio() const {
+    return static_cast<Real>(is_opening_point() ? LG_OPENING_NEAR_RATIO : LG_NEAR_FIELD_RATIO);
+  }
+  bool used_at(const V3<Real>& p, Real reach) const {
+    if (facing.dot(p - position) < -reach) return false;
+    if (!is_opening_point()) return true;
+    const V3<Real> l = local(p - centre);
+    const Real x = std::max(std::fabs(l.x) - half_extent.x, Real(0)), y = std::max(std::fabs(l.y) - half_extent.y, Real(0)),
+               z = std::max(std::fabs(l.z) - half_extent.z, Real(0));
+    const Real e = std::sqrt(x * x + y * y + z * z);
+    return e >= e_lo && e < e_hi;
+  }
   void angles(const V3<Real>& local_dir, Real& c, Real& gamma) const {
     const Real deg = Real(57.295779513082320876);
     gamma = std::atan2(std::sqrt(local_dir.x * local_dir.x + local_dir.y * local_dir.y), -local_dir.z) * deg;
@@ -365,15 +381,17 @@ std::vector<Real> direct_pipeline(const std::vector<FaceView<Real>>& faces, cons
   for (std::size_t fi = 0; fi < faces.size(); ++fi) {
     const FaceView<Real>& f = faces[fi];
     const Real s = std::max(f.du, f.dv);
+    const Real reach = Real(0.5) * (f.du + f.dv);
     for (int iv = 0; iv < f.nv; ++iv) {
       for (int iu = 0; iu < f.nu; ++iu) {
         const V3<Real> centre = f.origin + f.u * ((Real(iu) + Real(0.5)) * f.du) + f.v * ((Real(iv) + Real(0.5)) * f.dv);
         Real e = 0, err = 0;
         for (const auto& l : lums) {
+          if (!l.used_at(centre, reach)) continue;
           CurvatureBound<Real> b;
           const Real value = far_value(l, f, centre, b);
           const V3<Real> d = centre - l.position;
-          if (is_near_field(s, d.dot(d))) {
+          if (is_near_field(s, d.dot(d), l.near_ratio())) {
             err = std::numeric_limits<Real>::infinity();
           } else {
             e += l.scale * value;
@@ -390,6 +408,7 @@ std::vector<Real> direct_pipeline(const std::vector<FaceView<Real>>& faces, cons
   for (std::size_t fi = 0; fi < faces.size(); ++fi) {
     const FaceView<Real>& f = faces[fi];
     const Real s = std::max(f.du, f.dv);
+    const Real reach = Real(0.5) * (f.du + f.dv);
     for (int iv = 0; iv < f.nv; ++iv) {
       for (int iu = 0; iu < f.nu; ++iu, ++t) {
         const Real tol = texel_tolerance(out[t], face_max[fi]);
@@ -400,16 +419,18 @@ std::vector<Real> direct_pipeline(const std::vector<FaceView<Real>>& faces, cons
         std::vector<Real> far(lums.size());
         Real root_sum = 0;
         for (std::size_t k = 0; k < lums.size(); ++k) {
+          if (!lums[k].used_at(centre, reach)) continue;
           far[k] = far_value(lums[k], f, centre, bounds[k]);
           root_sum += std::sqrt(lums[k].scale * bounds[k].screen);
         }
         Real e = 0;
         for (std::size_t k = 0; k < lums.size(); ++k) {
           const auto& l = lums[k];
+          if (!l.used_at(centre, reach)) continue;
           CurvatureBound<Real> b = bounds[k];
           const Real share = root_sum > Real(0) ? tol * std::sqrt(l.scale * b.screen) / root_sum : Real(0);
           const V3<Real> d = centre - l.position;
-          const bool refine = is_near_field(s, d.dot(d)) || l.scale * b.screen > share;
+          const bool refine = is_near_field(s, d.dot(d), l.near_ratio()) || l.scale * b.screen > share;
           e += l.scale * (refine ? adaptive_value(l, f, corner, l.scale > Real(0) ? share / l.scale : Real(0)) : far[k]);
         }
         out[t] = e;
@@ -497,6 +518,11 @@ std::vector<float> scalar_direct_lux(const std::vector<lg_face>& faces, const st
     view.row1 = v3f(l.to_local1);
     view.row2 = v3f(l.to_local2);
     view.scale = l.position.s[3];
+    view.centre = {l.to_local0.s[3], l.to_local1.s[3], l.to_local2.s[3]};
+    view.half_extent = v3f(l.extent);
+    view.facing = v3f(l.facing);
+    view.e_lo = l.extent.s[3];
+    view.e_hi = l.facing.s[3];
     const int lid = l.lid;
     view.intensity = [&atlas, lid](float c, float g) { return atlas_intensity(atlas, lid, c, g); };
     set_tables(view, atlas, lid);

@@ -76,6 +76,8 @@ struct Engine::Impl {
   detail::WallBands bands;
   std::vector<const Photometry*> distributions;  // unique, atlas order
   std::vector<int> luminaire_lid;                // per luminaire
+  // Per luminaire: its opening's emitters (null for a point, or with "point_source": true).
+  std::vector<std::shared_ptr<const detail::OpeningEmitters>> luminaire_opening;
   std::vector<double> distribution_lumens;       // per distribution, integrated once
   std::vector<double> luminaire_lumens;          // per luminaire, after scaling (initial)
   std::unique_ptr<detail::DirectEngine> direct;
@@ -104,8 +106,24 @@ struct Engine::Impl {
       }
       luminaire_lid.push_back(static_cast<int>(it - distributions.begin()));
     }
+    // Openings, once per distribution that some luminaire emits from its opening.
+    std::map<int, std::shared_ptr<const detail::OpeningEmitters>> opening_of_lid;
+    std::size_t entries = 0;
+    for (std::size_t i = 0; i < scene.luminaires.size(); ++i) {
+      std::shared_ptr<const detail::OpeningEmitters> e;
+      if (!scene.luminaires[i].point_source) {
+        const int lid = luminaire_lid[i];
+        auto found = opening_of_lid.find(lid);
+        if (found == opening_of_lid.end()) {
+          found = opening_of_lid.emplace(lid, detail::make_opening_emitters(*distributions[static_cast<std::size_t>(lid)])).first;
+        }
+        e = found->second;
+      }
+      luminaire_opening.push_back(e);
+      entries += detail::device_entry_count({{}, {}, 1.0, 0, e});
+    }
     direct = std::make_unique<detail::DirectEngine>(runtime, grids, bands.workplane_height, bands.luminaire_plane_height,
-                                                     distributions, scene.luminaires.size());
+                                                     distributions, entries);
     direct->set_sensors(scene.sensors);
     upload_luminaires();
 
@@ -154,7 +172,7 @@ struct Engine::Impl {
     for (std::size_t i = 0; i < scene.luminaires.size(); ++i) {
       const auto& l = scene.luminaires[i];
       const double scale = luminaire_candela_scale(l);
-      instances.push_back({l.position, l.rotation_deg, scale, luminaire_lid[i]});
+      instances.push_back({l.position, l.rotation_deg, scale, luminaire_lid[i], luminaire_opening[i]});
       luminaire_lumens.push_back(scale * distribution_lumens[static_cast<std::size_t>(luminaire_lid[i])]);
     }
     direct->set_luminaires(instances);
@@ -170,21 +188,10 @@ struct Engine::Impl {
     res.luminaire_count = static_cast<int>(scene.luminaires.size());
     res.reflectance_used = reflectance_used;
     for (double lm : luminaire_lumens) res.luminaire_lumens += lm;
-    // Luminous openings are not modelled yet (issue 13, item 4): every luminaire is a point, and
-    // one whose file gives an opening, without "point_source": true, says so.
-    std::vector<std::string> opening_warnings;
     for (std::size_t i = 0; i < scene.luminaires.size(); ++i) {
       const LuminaireSpec& l = scene.luminaires[i];
-      const OpeningShape opening = luminous_opening_shape(*l.photometry);
-      res.luminaire_items.push_back({l.photometry_path, luminaire_lumens[i], true, opening, l.photometry->warnings});
-      if (!l.point_source && opening.shape != "point") {
-        char size[96];
-        std::snprintf(size, sizeof size, "%g x %g x %g m", opening.length, opening.width, opening.height);
-        opening_warnings.push_back("/luminaires/" + std::to_string(i) + ": " + l.photometry_path + ": its luminous opening (" +
-                                   opening.shape + ", " + size +
-                                   ") is not modelled yet, so it is computed as a point source (set \"point_source\": true "
-                                   "to say that this is intended)");
-      }
+      res.luminaire_items.push_back({l.photometry_path, luminaire_lumens[i], luminaire_opening[i] == nullptr,
+                                     luminous_opening_shape(*l.photometry), l.photometry->warnings});
     }
 
     direct->run(last_run, true);
@@ -208,7 +215,6 @@ struct Engine::Impl {
     }
     res.solver = sol.report;
     res.warnings = runtime.warnings();
-    res.warnings.insert(res.warnings.end(), opening_warnings.begin(), opening_warnings.end());
     res.warnings.insert(res.warnings.end(), indirect->setup_warnings().begin(), indirect->setup_warnings().end());
     res.warnings.insert(res.warnings.end(), sol.warnings.begin(), sol.warnings.end());
 

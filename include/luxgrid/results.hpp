@@ -95,7 +95,7 @@ struct StageTimings {
 struct LuminaireItem {
   std::string photometry;              ///< the scene's path of its photometric file
   double luminaire_lumens = 0.0;       ///< integrated from its candela table after scaling (initial)
-  bool point_source = true;            ///< computed as a point (luminous openings are not modelled yet)
+  bool point_source = true;            ///< computed as a point (no opening, or "point_source": true)
   OpeningShape opening;                ///< the file's luminous opening (summary.json "opening_m")
   std::vector<std::string> warnings;   ///< what the reader found odd in the file, one sentence each
 };

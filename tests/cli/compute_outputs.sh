@@ -20,13 +20,15 @@ assert s["format"] == "luxgrid-results/1" and s["scene"] == "office-6x4" and s["
 for key in ("surfaces", "workplane", "faces", "luminaires", "utilance", "timing_ms", "reflectance_used"):
     assert key in s, key
 # The example's luminaires declare a 1.2 x 0.15 x 0.05 m box in metres (the IES header line
-# "... 2 0.15 1.2 0.05": width along C90, length along C0, height), not modelled yet: each item
-# says so, and so do the warnings.
+# "... 2 0.15 1.2 0.05": width along C90, length along C0, height) and its downlight a 0.2 m
+# disk; both emit from their openings (no "point_source" in the scene), with no warning.
 for item in s["luminaires"]["items"]:
     if item["photometry"].endswith("direct-indirect.ies"):
         assert item["opening_m"] == {"shape": "box", "length": 1.2, "width": 0.15, "height": 0.05}, item
-        assert item["point_source"] is True
-assert any("luminous opening (box, 1.2 x 0.15 x 0.05 m) is not modelled yet" in w for w in s["warnings"]), s["warnings"]
+    else:
+        assert item["opening_m"] == {"shape": "disk", "length": 0.2, "width": 0.2, "height": 0.0}, item
+    assert item["point_source"] is False, item
+assert not any("luminous opening" in w for w in s["warnings"]), s["warnings"]
 surf = s["surfaces"]
 mf = 0.8  # examples/office.json
 for name in ("ceiling", "frieze", "walls", "workplane"):
