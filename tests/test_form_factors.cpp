@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "host/indirect/form_factors.hpp"
+#include "support/gauss_legendre.hpp"
 
 namespace {
 
@@ -22,42 +23,11 @@ using luxgrid::detail::point_to_rectangle_ff;
 constexpr double k_pi = 3.14159265358979323846;
 
 // Gauss-Legendre nodes and weights on [a, b] (Newton iteration on P_n).
-struct Rule {
-  std::vector<double> x, w;
-};
-Rule gauss_legendre(int n, double a, double b) {
-  Rule r;
-  for (int i = 0; i < n; ++i) {
-    double z = std::cos(k_pi * (i + 0.75) / (n + 0.5));
-    double dp = 0.0;
-    for (int it = 0; it < 100; ++it) {
-      double p0 = 1.0, p1 = z;
-      for (int k = 2; k <= n; ++k) {
-        const double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = n * (z * p1 - p0) / (z * z - 1.0);
-      const double dz = p1 / dp;
-      z -= dz;
-      if (std::fabs(dz) < 1e-16) break;
-    }
-    r.x.push_back(0.5 * (a + b) + 0.5 * (b - a) * z);
-    r.w.push_back(0.5 * (b - a) * 2.0 / ((1.0 - z * z) * dp * dp));
-  }
-  return r;
-}
+using Rule = luxgrid::test::QuadratureRule;
 
 // Composite rule: `panels` equal panels of an n-point rule.
 Rule composite(int n, int panels, Interval iv) {
-  Rule all;
-  const double h = iv.length() / panels;
-  for (int p = 0; p < panels; ++p) {
-    const Rule r = gauss_legendre(n, iv.lo + p * h, iv.lo + (p + 1) * h);
-    all.x.insert(all.x.end(), r.x.begin(), r.x.end());
-    all.w.insert(all.w.end(), r.w.begin(), r.w.end());
-  }
-  return all;
+  return luxgrid::test::composite_gauss_legendre(n, panels, iv.lo, iv.lo + iv.length());
 }
 
 // F_12 = 1/A_1 \int_A1 \int_A2 cos t1 cos t2 / (pi r^2) dA2 dA1 by 2-D x 2-D quadrature.

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "host/direct/direct_engine.hpp"
+#include "support/gauss_legendre.hpp"
 #include "support/device_fixture.hpp"
 
 namespace luxgrid {
@@ -30,44 +31,13 @@ namespace {
 
 constexpr double k_pi = 3.14159265358979323846;
 
-// Gauss-Legendre nodes and weights on [-1, 1] by Newton's method on P_n.
-void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w) {
-  x.assign(static_cast<std::size_t>(n), 0.0);
-  w.assign(static_cast<std::size_t>(n), 0.0);
-  for (int i = 0; i < n; ++i) {
-    double z = std::cos(k_pi * (i + 0.75) / (n + 0.5)), dp = 0;
-    for (int it = 0; it < 100; ++it) {
-      double p0 = 1, p1 = z;
-      for (int k = 2; k <= n; ++k) {
-        const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = n * (z * p1 - p0) / (z * z - 1);
-      const double dz = p1 / dp;
-      z -= dz;
-      if (std::fabs(dz) < 1e-15) break;
-    }
-    x[static_cast<std::size_t>(i)] = z;
-    w[static_cast<std::size_t>(i)] = 2 / ((1 - z * z) * dp * dp);
-  }
-}
-
 // Composite rule on [0, 1]: `segments` pieces of n-point Gauss.
 struct Rule {
   std::vector<double> t, w;
 };
 Rule composite(int segments, int n) {
-  std::vector<double> x, w;
-  gauss_legendre(n, x, w);
-  Rule r;
-  for (int s = 0; s < segments; ++s) {
-    for (int i = 0; i < n; ++i) {
-      r.t.push_back((s + 0.5 * (x[static_cast<std::size_t>(i)] + 1)) / segments);
-      r.w.push_back(0.5 * w[static_cast<std::size_t>(i)] / segments);
-    }
-  }
-  return r;
+  const test::QuadratureRule q = test::composite_gauss_legendre(n, segments, 0.0, 1.0);
+  return {q.x, q.w};
 }
 
 using V = Vec3;
