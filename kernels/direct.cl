@@ -400,14 +400,32 @@ LG_INLINE float lg_far_table_illuminance(LG_LUM_SPACE const lg_luminaire* lum, l
   return geometric * (mean * mean_i + cov);
 }
 
-/* lg_far_table_illuminance times the part's share toward the cell centre (1 for a point
- * source and a flat opening). A part's share changes across a cell only near the opening,
- * where the cells are refined for the near field. */
+/* The part's share over a cell whose centre is `ahead` in front of the part's plane (negative:
+ * behind). Where the plane crosses the cell (a wall cell level with a box's face sees that face
+ * edge on), the share turns on inside the cell like a ramp, A_k (n.d)+ / proj, which the centre
+ * value misses (2.4 % at such a texel of tests/test_opening_reference.cpp). There the share is
+ * taken as s1 max(0, distance in front of the plane), s1 its slope from the share at `reach` in
+ * front, and averaged over the cell in closed form: the distance of a point of the cell is
+ * ahead + Y, Y trapezoidal (lg_trap_moments). Host copy: far_value in direct_reference.cpp. */
+LG_INLINE float lg_cell_share(LG_LUM_SPACE const lg_luminaire* lum, float3 centre, float3 u, float3 v, float du, float dv) {
+  const float3 f = lum->facing.xyz;
+  const float k = lg_part_share(lum, lg_to_local(lum, centre));
+  if (lum->share == LG_SHARE_ALL) return k;
+  const float ahead = dot(f, centre - lum->position.xyz);
+  const float a = fabs(dot(f, u)) * du, b = fabs(dot(f, v)) * dv;
+  const float reach = 0.5f * (a + b);
+  if (!(fabs(ahead) < reach)) return k;
+  const float s1 = lg_part_share(lum, lg_to_local(lum, centre + (reach - ahead) * f)) / reach;
+  return s1 * lg_phi_signed(-ahead, a, b);
+}
+
+/* lg_far_table_illuminance times the part's share over the cell (1 for a point source and a
+ * flat opening; lg_cell_share). */
 LG_INLINE float lg_far_illuminance(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, LG_LID_TABLE_PARAM,
                                    __global const float* angles, __global const int* luts, float3 centre, float3 u,
                                    float3 v, float3 n, float du, float dv, bool need_split, float* screen, float4* split,
                                    bool* modelled) {
-  const float k = lg_part_share(lum, lg_to_local(lum, centre));
+  const float k = lg_cell_share(lum, centre, u, v, du, dv);
   if (k <= 0.0f) {
     *screen = 0.0f;
     *split = (float4)(0.0f);
@@ -837,11 +855,11 @@ __kernel void lg_direct_far8(__constant const lg_face* faces, LG_LUM_SPACE const
       float8 value = select(select(centre_i * geometric * mean, geometric * (mean * mean_i + cov), holds), (float8)(0.0f), dark);
       float8 bound = select(select((float8)(INFINITY), fabs(geometric * mean) * left, holds), (float8)(0.0f), dark);
       if (lum->share != LG_SHARE_ALL) {
-        float sx[8], sy[8], sz[8], k[8];
-        vstore8(lx, 0, sx);
-        vstore8(ly, 0, sy);
-        vstore8(lz, 0, sz);
-        for (int j = 0; j < 8; ++j) k[j] = lg_part_share(lum, (float3)(sx[j], sy[j], sz[j]));
+        float k[8], px[8], py[8], pz[8];
+        vstore8(cx, 0, px);
+        vstore8(cy, 0, py);
+        vstore8(cz, 0, pz);
+        for (int j = 0; j < 8; ++j) k[j] = lg_cell_share(lum, (float3)(px[j], py[j], pz[j]), F.u_axis.xyz, F.v_axis.xyz, F.du, F.dv);
         const float8 share = vload8(0, k);
         value *= share;
         bound = select(bound * share, (float8)(0.0f), share <= 0.0f);

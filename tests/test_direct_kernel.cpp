@@ -465,5 +465,38 @@ TEST_F(DirectKernel, PortCheckHostFloatScalarLoopVsDevice) {
   expect_matches_reference(out, as_double, 1e-5);
 }
 
+
+// Luminous openings through both far kernels, against the same rule in float on the host (a
+// port check: tests/test_opening_reference.cpp checks the rule itself): a box and a cylinder,
+// each a list of quadrature points in distance bands with their parts' shares.
+TEST_F(DirectKernel, OpeningsPortCheckHostFloatScalarLoopVsDevice) {
+  Photometry box = irregular(), cyl = irregular();
+  box.luminous_opening_m = {0.3, 0.9, 0.1};     // width, length, height: a box
+  cyl.luminous_opening_m = {-0.25, -0.25, 0.3};  // round with a height: a cylinder
+  const Room room{6.0, 4.0, 3.0};
+  grids_ = make_face_grids(room, 0.85, 0.2);
+  const std::vector<detail::LuminaireInstance> lums = {
+      {{1.5, 1.0, 2.6}, {0, 0, 20}, 1.0, 0, detail::make_opening_emitters(box)},
+      {{4.5, 3.0, 2.5}, {0, 10, 30}, 2.0, 1, detail::make_opening_emitters(cyl)}};
+  std::size_t entries = 0;
+  for (const auto& l : lums) entries += detail::device_entry_count(l);
+  std::vector<double> twin;  // the same tables and entries on both paths: computed once
+  for (const bool vector : {false, true}) {
+    detail::DirectPathOverride path;
+    path.vector_kernel = vector;
+    detail::DirectEngine engine(runtime(), grids_, 0.85, 2.6, {&box, &cyl}, entries, path);
+    engine.set_luminaires(lums);
+    ASSERT_EQ(engine.device_luminaires().size(), entries);
+    detail::DirectRun out;
+    engine.run(out);
+    if (twin.empty()) {
+      const auto scalar = detail::scalar_direct_lux(engine.face_table(), engine.device_luminaires(), engine.atlas());
+      twin.assign(scalar.begin(), scalar.end());
+    }
+    SCOPED_TRACE(vector ? "vector kernel" : "scalar kernel");
+    expect_matches_reference(out, twin, 1e-4);
+  }
+}
+
 }  // namespace
 }  // namespace luxgrid

@@ -286,7 +286,7 @@ TEST_F(OpeningReference, ExampleLuminaireBoxBelowTheCeiling) {
   ASSERT_EQ(s.shape, "box");
   worst_error({"example box 1.2 x 0.15 x 0.05, 0.4 m below the ceiling",
                {&di, box(s.length, s.width, s.height), {2.0, 1.5, 2.6}, {0, 0, 90}}, 0.10, {Face::ceiling, Face::wall_y0},
-               7e-3, 3e-2});
+               7e-3, 2.5e-2});
 }
 
 TEST_F(OpeningReference, CylinderPendant) {

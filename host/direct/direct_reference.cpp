@@ -48,6 +48,28 @@ struct LumView {
   // The band of an opening's point (lg_in_band, lg_faces_away); a point source: always used.
   V3<Real> centre{0, 0, 0}, half_extent{0, 0, 0}, facing{0, 0, 0};
   Real e_lo = 0, e_hi = std::numeric_limits<Real>::infinity();
+  int share_kind = LG_SHARE_ALL;
+
+  // The part's share toward the local direction ld: lg_part_share.
+  Real share(const V3<Real>& ld) const {
+    if (share_kind == LG_SHARE_ALL) return Real(1);
+    const V3<Real> n = local(facing);
+    const Real c = n.dot(ld);
+    if (c <= Real(0)) return Real(0);
+    const V3<Real>& h = half_extent;
+    const V3<Real> a{std::fabs(ld.x), std::fabs(ld.y), std::fabs(ld.z)};
+    if (share_kind == LG_SHARE_BOX) {
+      const V3<Real> areas{h.y * h.z, h.x * h.z, h.x * h.y};
+      return areas.dot({std::fabs(n.x), std::fabs(n.y), std::fabs(n.z)}) * c / areas.dot(a);
+    }
+    const Real pi = Real(3.14159265358979323846), step = Real(2) * pi / Real(LG_CYLINDER_FACETS);
+    const Real cap = pi * h.x * h.x, facet = step * h.x * Real(2) * h.z;
+    Real ring = 0;
+    for (int k = 0; k < LG_CYLINDER_FACETS; ++k) {
+      ring += std::max(std::cos(step * Real(k)) * ld.x + std::sin(step * Real(k)) * ld.y, Real(0));
+    }
+    return (std::fabs(n.z) > Real(0.5) ? cap : facet) * c / (cap * a.z + facet * ring);
+  }
 
   V3<Real> local(const V3<Real>& d) const { return {row0.dot(d), row1.dot(d), row2.dot(d)}; }
   bool is_opening_point() const { return !(e_lo <= Real(0) && e_hi == std::numeric_limits<Real>::infinity()); }
@@ -71,8 +93,9 @@ struct LumView {
   }
   Real intensity_towards(const V3<Real>& p) const {
     Real c, g;
-    angles(local(p - position), c, g);
-    return intensity(c, g);
+    const V3<Real> ld = local(p - position);
+    angles(ld, c, g);
+    return intensity(c, g) * share(ld);
   }
 };
 
@@ -161,10 +184,10 @@ void angle_derivatives(const V3<Real>& ld, const V3<Real>& w, Real r, Real sin_g
   c2 = Real(-2) * cr * (ld.x * e.x + ld.y * e.y) / (rho2 * rho2);
 }
 
-// The far value of one cell (without the candela scale) with its bounds (times the geometric
-// factor): lg_far_illuminance.
+// The far value of one cell (without the candela scale and the part's share) with its bounds
+// (times the geometric factor): lg_far_table_illuminance.
 template <class Real>
-Real far_value(const LumView<Real>& l, const FaceView<Real>& f, const V3<Real>& centre, CurvatureBound<Real>& bound) {
+Real far_table_value(const LumView<Real>& l, const FaceView<Real>& f, const V3<Real>& centre, CurvatureBound<Real>& bound) {
   const Real deg = Real(57.295779513082320876);
   const V3<Real> d = centre - l.position;
   const Real h = std::max(-d.dot(f.n), Real(0));
@@ -303,6 +326,37 @@ Real far_value(const LumView<Real>& l, const FaceView<Real>& f, const V3<Real>& 
                     q * q * (std::fabs(slope_g) * eps_g + std::fabs(slope_c) * eps_c);
   bound.screen = gm * left;
   return geometric * (mean * mean_i + cov);
+}
+
+// The part's share over a cell: lg_cell_share.
+template <class Real>
+Real cell_share(const LumView<Real>& l, const FaceView<Real>& f, const V3<Real>& centre) {
+  const Real k = l.share(l.local(centre - l.position));
+  if (l.share_kind == LG_SHARE_ALL) return k;
+  const Real ahead = l.facing.dot(centre - l.position);
+  const Real a = std::fabs(l.facing.dot(f.u)) * f.du, b = std::fabs(l.facing.dot(f.v)) * f.dv;
+  const Real reach = Real(0.5) * (a + b);
+  if (!(std::fabs(ahead) < reach)) return k;
+  const Real s1 = l.share(l.local(centre + l.facing * (reach - ahead) - l.position)) / reach;
+  return s1 * phi_signed(-ahead, a, b);
+}
+
+// far_table_value times the part's share over the cell: lg_far_illuminance.
+template <class Real>
+Real far_value(const LumView<Real>& l, const FaceView<Real>& f, const V3<Real>& centre, CurvatureBound<Real>& bound) {
+  const Real k = cell_share(l, f, centre);
+  if (k <= Real(0)) {
+    bound = CurvatureBound<Real>{};
+    bound.modelled = true;
+    return Real(0);
+  }
+  const Real value = far_table_value(l, f, centre, bound);
+  bound.screen *= k;
+  bound.kink_u *= k;
+  bound.kink_v *= k;
+  bound.step_u *= k;
+  bound.step_v *= k;
+  return k * value;
 }
 
 // n_u x n_v sub-cells weighted by their exact solid angle: lg_subcell_illuminance.
@@ -523,6 +577,7 @@ std::vector<float> scalar_direct_lux(const std::vector<lg_face>& faces, const st
     view.facing = v3f(l.facing);
     view.e_lo = l.extent.s[3];
     view.e_hi = l.facing.s[3];
+    view.share_kind = l.share;
     const int lid = l.lid;
     view.intensity = [&atlas, lid](float c, float g) { return atlas_intensity(atlas, lid, c, g); };
     set_tables(view, atlas, lid);
