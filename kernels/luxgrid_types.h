@@ -116,6 +116,7 @@ typedef struct {
   lg_float4 to_local2;
   lg_float4 extent;    /* half sizes of the opening's bounding box (luminaire frame); w: band start e_lo */
   lg_float4 facing;    /* the part's outward normal (room frame), 0 when it emits both ways; w: band end e_hi */
+  lg_float4 sides;     /* a box's luminous side heights facing its +x, +y, -x, -y (LG_SHARE_BOX) */
   lg_int lid;          /* index into the lg_lid table (the part's own table for boxes and cylinders) */
   lg_int block;        /* the number of entries in this entry's band */
   lg_int in_block;     /* this entry's place in its band (the band starts at index - in_block) */
@@ -126,7 +127,7 @@ typedef struct {
  * projected onto a plane normal to d over the whole opening's, among the parts that face d;
  * kernels/photometric.h, lg_part_share). A flat opening emits both ways with all of it. */
 #define LG_SHARE_ALL 0
-#define LG_SHARE_BOX 1      /* a face of the box with half sizes extent.xyz */
+#define LG_SHARE_BOX 1      /* a face of the box with half sizes extent.xyz and luminous side heights `sides` */
 #define LG_SHARE_CYLINDER 2 /* a cap or a facet of a ring of LG_CYLINDER_FACETS (radius extent.x, half height extent.z) */
 #define LG_CYLINDER_FACETS 12
 

@@ -163,8 +163,14 @@ LG_INLINE float lg_part_share(LG_LUM_SPACE const lg_luminaire* lum, float3 ld) {
   if (c <= 0.0f) return 0.0f;
   const float3 h = lum->extent.xyz, a = fabs(ld);
   if (lum->share == LG_SHARE_BOX) {
-    const float3 areas = (float3)(h.y * h.z, h.x * h.z, h.x * h.y); /* a quarter of each face's area */
-    return dot(areas, fabs(n)) * c / dot(areas, a);
+    /* Half of each face's area: top and bottom 2 h.x h.y, a side its half length times its
+     * luminous height. */
+    const float4 sh = lum->sides;
+    const float top = 2.0f * h.x * h.y;
+    const float proj = top * a.z + h.y * (sh.x * fmax(ld.x, 0.0f) + sh.z * fmax(-ld.x, 0.0f)) +
+                       h.x * (sh.y * fmax(ld.y, 0.0f) + sh.w * fmax(-ld.y, 0.0f));
+    const float mine = fabs(n.z) > 0.5f ? top : n.x > 0.5f ? h.y * sh.x : n.x < -0.5f ? h.y * sh.z : n.y > 0.5f ? h.x * sh.y : h.x * sh.w;
+    return mine * c / proj;
   }
   /* The cylinder's ring: facets of width 2 pi r / N and height 2 h.z, facing multiples of 2 pi / N. */
   const float cap = M_PI_F * h.x * h.x, facet = (2.0f * M_PI_F / LG_CYLINDER_FACETS) * h.x * 2.0f * h.z;

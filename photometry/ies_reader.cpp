@@ -351,7 +351,7 @@ Photometry parse_ies(std::string_view bytes, const std::string& file_name, const
     p.rated_lumens = lumens * p.lamps;
   }
   const double to_metres = units == 1 ? 0.3048 : 1.0;
-  p.luminous_opening_m = {width * to_metres, length * to_metres, height * to_metres};
+  p.luminous_opening_m = {width * to_metres, length * to_metres, height * to_metres, std::nullopt};
 
   if (photometric_type == 'C') {
     p.symmetry = detail::symmetry_name(symmetry);

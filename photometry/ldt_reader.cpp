@@ -91,6 +91,9 @@ Photometry parse_ldt(std::string_view bytes, const std::string& file_name) {
   const double luminous_length_mm = L.number(16, "the length/diameter of the luminous area");
   const double luminous_width_mm = L.number(17, "the width of the luminous area");
   const double luminous_height_mm = L.number(18, "the height of the luminous area at C0");
+  const std::array<double, 3> other_heights_mm = {L.number(19, "the height of the luminous area at C90"),
+                                                  L.number(20, "the height of the luminous area at C180"),
+                                                  L.number(21, "the height of the luminous area at C270")};
   const double lorl_percent = L.number(23, "LORL");
   const double conversion = L.number(24, "the conversion factor");
   const long long n_sets = L.integer(26, "the number of lamp sets");
@@ -245,7 +248,9 @@ Photometry parse_ldt(std::string_view bytes, const std::string& file_name) {
     p.rated_lumens = set1_flux;
     p.lumens_per_lamp = set1_lamps > 0 ? set1_flux / static_cast<double>(set1_lamps) : set1_flux;
   }
-  p.luminous_opening_m = {luminous_width_mm / 1000.0, luminous_length_mm / 1000.0, luminous_height_mm / 1000.0};
+  p.luminous_opening_m = {luminous_width_mm / 1000.0, luminous_length_mm / 1000.0, luminous_height_mm / 1000.0,
+                          std::array<double, 3>{other_heights_mm[0] / 1000.0, other_heights_mm[1] / 1000.0,
+                                                other_heights_mm[2] / 1000.0}};
   if (symmetry == detail::Symmetry::c90_c270) {
     // The expansion takes a c90-c270 table as IES lists it, C90 .. C270. By the symmetry
     // I(180 - C) = I(C), the stored plane C (-90 .. 90) is also the plane 180 - C, so the

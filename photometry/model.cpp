@@ -251,6 +251,12 @@ OpeningShape luminous_opening_shape(const Photometry& p) {
     if (round) x = y = std::max(x, y);
   }
   s.height = std::fabs(o.height);
+  s.side_heights = {s.height, s.height, s.height, s.height};
+  if (o.other_side_heights && !round) {
+    // EULUMDAT's luminous sides: the box is as tall as the tallest.
+    for (std::size_t k = 0; k < 3; ++k) s.side_heights[k + 1] = std::fabs((*o.other_side_heights)[k]);
+    for (double h : s.side_heights) s.height = std::max(s.height, h);
+  }
   if (x == 0.0 && y == 0.0) {
     s.shape = s.height == 0.0 ? "point" : "cylinder";  // a vertical line source is a cylinder of no width
     return s;

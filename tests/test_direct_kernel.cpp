@@ -471,8 +471,8 @@ TEST_F(DirectKernel, PortCheckHostFloatScalarLoopVsDevice) {
 // each a list of quadrature points in distance bands with their parts' shares.
 TEST_F(DirectKernel, OpeningsPortCheckHostFloatScalarLoopVsDevice) {
   Photometry box = irregular(), cyl = irregular();
-  box.luminous_opening_m = {0.3, 0.9, 0.1};     // width, length, height: a box
-  cyl.luminous_opening_m = {-0.25, -0.25, 0.3};  // round with a height: a cylinder
+  box.luminous_opening_m = {0.3, 0.9, 0.1, {}};     // width, length, height: a box
+  cyl.luminous_opening_m = {-0.25, -0.25, 0.3, {}};  // round with a height: a cylinder
   const Room room{6.0, 4.0, 3.0};
   grids_ = make_face_grids(room, 0.85, 0.2);
   const std::vector<detail::LuminaireInstance> lums = {

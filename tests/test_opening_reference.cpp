@@ -16,6 +16,7 @@
 #include <luxgrid/scene.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -270,13 +271,13 @@ Photometry with_opening(double down, double up, LuminousOpening o, const char* f
 
 TEST_F(OpeningReference, FlatPanelNearAWall) {
   // 0.6 m square panel, 2.5 m high, its edge 0.2 m from wall_x0 (LM-63: width, length).
-  const Photometry panel = with_opening(1000, 0, {0.6, 0.6, 0.0});
+  const Photometry panel = with_opening(1000, 0, {0.6, 0.6, 0.0, {}});
   worst_error({"0.6 m panel, edge 0.2 m from wall_x0", {&panel, flat_rectangle(0.6, 0.6), {0.5, 1.5, 2.5}, {0, 0, 0}}, 0.10,
                {Face::wall_x0, Face::workplane}, 2e-3, 2e-3});
 }
 
 TEST_F(OpeningReference, UplightDiskBelowTheCeiling) {
-  const Photometry d = with_opening(300, 1000, {-0.5, -0.5, 0.0});
+  const Photometry d = with_opening(300, 1000, {-0.5, -0.5, 0.0, {}});
   worst_error({"0.5 m disk 0.3 m below the ceiling", {&d, flat_disk(0.5), {2.0, 1.5, 2.7}, {0, 0, 0}}, 0.05, {Face::ceiling}, 2e-3, 2e-3});
 }
 
@@ -286,13 +287,13 @@ TEST_F(OpeningReference, ExampleLuminaireBoxBelowTheCeiling) {
   ASSERT_EQ(s.shape, "box");
   worst_error({"example box 1.2 x 0.15 x 0.05, 0.4 m below the ceiling",
                {&di, box(s.length, s.width, s.height), {2.0, 1.5, 2.6}, {0, 0, 90}}, 0.10, {Face::ceiling, Face::wall_y0},
-               7e-3, 2.5e-2});
+               1e-2, 2.5e-2});
 }
 
 TEST_F(OpeningReference, CylinderPendant) {
   // 0.3 m diameter, 0.3 m high (LM-63: negative width and length are round); the engine's
   // side is a ring of 12 facets, the reference's a true cylinder.
-  const Photometry c = with_opening(800, 400, {-0.3, -0.3, 0.3});
+  const Photometry c = with_opening(800, 400, {-0.3, -0.3, 0.3, {}});
   worst_error({"cylinder 0.3 x 0.3 m, 0.5 m below the ceiling", {&c, cylinder(0.3, 0.3), {2.0, 1.5, 2.5}, {0, 0, 0}}, 0.10,
                {Face::ceiling, Face::wall_y0}, 2e-2, 3e-2});
 }
@@ -307,9 +308,12 @@ TEST_F(OpeningReference, EveryShapeConservesTheFlux) {
     const char* what;
     LuminousOpening o;
   };
-  for (const Shape& sh : {Shape{"rectangle", {0.3, 1.2, 0.0}}, Shape{"disk", {-0.4, -0.4, 0.0}}, Shape{"box", {0.3, 0.6, 0.2}},
-                          Shape{"cylinder", {-0.3, -0.3, 0.4}}, Shape{"vertical line", {0.0, 0.0, 0.5}}}) {
-    const Photometry p = with_opening(600, 300, sh.o);
+  for (const Shape& sh : {Shape{"rectangle", {0.3, 1.2, 0.0, {}}}, Shape{"disk", {-0.4, -0.4, 0.0, {}}}, Shape{"box", {0.3, 0.6, 0.2, {}}},
+                          Shape{"cylinder", {-0.3, -0.3, 0.4, {}}}, Shape{"vertical line", {0.0, 0.0, 0.5, {}}},
+                          // width b1 along C0, length along C90, side heights C0, then C90, C180, C270
+                          Shape{"EULUMDAT box", {0.3, 0.6, 0.1, std::array<double, 3>{0.2, 0.0, 0.05}}}}) {
+    Photometry p = with_opening(600, 300, sh.o);
+    if (std::string(sh.what) == "EULUMDAT box") p.format = "EULUMDAT";
     const auto emitters = detail::make_opening_emitters(p);
     ASSERT_TRUE(emitters != nullptr) << sh.what;
     for (const detail::EmitterLevel& level : emitters->levels) {

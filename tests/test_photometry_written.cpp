@@ -360,6 +360,16 @@ TEST(WrittenLdt, OpeningShapes) {
   s = luxgrid::luminous_opening_shape(luxgrid::parse_ldt(spec.text(), "t.ldt"));
   EXPECT_EQ(s.shape, "cylinder");
   EXPECT_DOUBLE_EQ(s.height, 0.04);
+  // A box whose four luminous sides differ (fields 18-21: C0, C90, C180, C270): as tall as the
+  // tallest, each side keeping its own height.
+  spec.luminous = "500\n250\n30\n60\n0\n45\n";
+  s = luxgrid::luminous_opening_shape(luxgrid::parse_ldt(spec.text(), "t.ldt"));
+  EXPECT_EQ(s.shape, "box");
+  EXPECT_DOUBLE_EQ(s.height, 0.06);
+  EXPECT_DOUBLE_EQ(s.side_heights[0], 0.03);
+  EXPECT_DOUBLE_EQ(s.side_heights[1], 0.06);
+  EXPECT_DOUBLE_EQ(s.side_heights[2], 0.0);
+  EXPECT_DOUBLE_EQ(s.side_heights[3], 0.045);
   spec.luminous = "0\n0\n0\n0\n0\n0\n";
   EXPECT_EQ(luxgrid::luminous_opening_shape(luxgrid::parse_ldt(spec.text(), "t.ldt")).shape, "point");
 }

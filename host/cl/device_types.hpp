@@ -16,8 +16,8 @@ static_assert(sizeof(lg_face) == 96, "lg_face layout changed");
 static_assert(offsetof(lg_face, u_axis) == 16 && offsetof(lg_face, normal) == 48 && offsetof(lg_face, du) == 64 &&
                   offsetof(lg_face, first_texel) == 80 && offsetof(lg_face, band_high_z) == 92,
               "lg_face offsets changed");
-static_assert(sizeof(lg_luminaire) == 112 && offsetof(lg_luminaire, extent) == 64 && offsetof(lg_luminaire, lid) == 96 &&
-                  offsetof(lg_luminaire, block) == 100,
+static_assert(sizeof(lg_luminaire) == 128 && offsetof(lg_luminaire, extent) == 64 && offsetof(lg_luminaire, sides) == 96 &&
+                  offsetof(lg_luminaire, lid) == 112 && offsetof(lg_luminaire, block) == 116,
               "lg_luminaire layout changed");
 static_assert(sizeof(lg_lid) == 80 && offsetof(lg_lid, c_lut_scale) == 40 && offsetof(lg_lid, g_inv_step) == 52 &&
                   offsetof(lg_lid, g_lit_hi) == 60 && offsetof(lg_lid, curv) == 64 && offsetof(lg_lid, jump_hi) == 72,

@@ -83,6 +83,7 @@ lg_luminaire device_entry(const LuminaireInstance& l, const Mat3& r) {
   d.to_local2 = to_float4(r[0][2], r[1][2], r[2][2], l.position[2]);
   d.extent = to_float4(0, 0, 0, 0);
   d.facing = to_float4(0, 0, 0, INFINITY);
+  d.sides = to_float4(0, 0, 0, 0);
   d.lid = l.lid;
   d.block = 1;
   return d;
@@ -128,6 +129,7 @@ void append_device_luminaires(const LuminaireInstance& l, std::vector<lg_luminai
       d.position = to_float4(l.position[0] + at[0], l.position[1] + at[1], l.position[2] + at[2], l.candela_scale * p.weight);
       d.extent = to_float4(o.model.half_extent[0], o.model.half_extent[1], o.model.half_extent[2], level.e_lo);
       d.facing = to_float4(n[0], n[1], n[2], level.e_hi);
+      d.sides = to_float4(o.model.side_heights[0], o.model.side_heights[1], o.model.side_heights[2], o.model.side_heights[3]);
       d.share = part.normal == Vec3{0, 0, 0} ? LG_SHARE_ALL : o.model.share;
       d.block = block;
       d.in_block = static_cast<cl_int>(i);

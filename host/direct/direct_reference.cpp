@@ -49,6 +49,7 @@ struct LumView {
   V3<Real> centre{0, 0, 0}, half_extent{0, 0, 0}, facing{0, 0, 0};
   Real e_lo = 0, e_hi = std::numeric_limits<Real>::infinity();
   int share_kind = LG_SHARE_ALL;
+  Real sides[4] = {0, 0, 0, 0};  // a box's luminous side heights (+x, +y, -x, -y)
 
   // The part's share toward the local direction ld: lg_part_share.
   Real share(const V3<Real>& ld) const {
@@ -59,8 +60,15 @@ struct LumView {
     const V3<Real>& h = half_extent;
     const V3<Real> a{std::fabs(ld.x), std::fabs(ld.y), std::fabs(ld.z)};
     if (share_kind == LG_SHARE_BOX) {
-      const V3<Real> areas{h.y * h.z, h.x * h.z, h.x * h.y};
-      return areas.dot({std::fabs(n.x), std::fabs(n.y), std::fabs(n.z)}) * c / areas.dot(a);
+      const Real top = Real(2) * h.x * h.y;
+      const Real proj = top * a.z + h.y * (sides[0] * std::max(ld.x, Real(0)) + sides[2] * std::max(-ld.x, Real(0))) +
+                        h.x * (sides[1] * std::max(ld.y, Real(0)) + sides[3] * std::max(-ld.y, Real(0)));
+      const Real mine = std::fabs(n.z) > Real(0.5) ? top
+                        : n.x > Real(0.5)          ? h.y * sides[0]
+                        : n.x < Real(-0.5)         ? h.y * sides[2]
+                        : n.y > Real(0.5)          ? h.x * sides[1]
+                                                   : h.x * sides[3];
+      return mine * c / proj;
     }
     const Real pi = Real(3.14159265358979323846), step = Real(2) * pi / Real(LG_CYLINDER_FACETS);
     const Real cap = pi * h.x * h.x, facet = step * h.x * Real(2) * h.z;
@@ -578,6 +586,7 @@ std::vector<float> scalar_direct_lux(const std::vector<lg_face>& faces, const st
     view.e_lo = l.extent.s[3];
     view.e_hi = l.facing.s[3];
     view.share_kind = l.share;
+    for (int k = 0; k < 4; ++k) view.sides[k] = l.sides.s[k];
     const int lid = l.lid;
     view.intensity = [&atlas, lid](float c, float g) { return atlas_intensity(atlas, lid, c, g); };
     set_tables(view, atlas, lid);

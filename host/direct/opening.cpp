@@ -122,14 +122,18 @@ OpeningModel opening_model(const OpeningShape& s) {
     add_part(m, {0, 0, 0}, {0.5 * L, 0, 0}, {0, 0.5 * L, 0}, true, {0, 0, 0}, 0.25 * k_pi * L * L);
     m.half_extent = {0.5 * L, 0.5 * L, 0};
   } else if (s.shape == "box") {
+    // Each side is luminous from the bottom face up to its own height (EULUMDAT gives them
+    // apart; IES has one height); the box is as tall as its tallest side, and its top emits.
     const double x = 0.5 * L, y = 0.5 * W, z = 0.5 * H;
+    const auto& h = s.side_heights;
     add_part(m, {0, 0, -z}, {x, 0, 0}, {0, y, 0}, false, {0, 0, -1}, L * W);
     add_part(m, {0, 0, z}, {x, 0, 0}, {0, y, 0}, false, {0, 0, 1}, L * W);
-    add_part(m, {x, 0, 0}, {0, y, 0}, {0, 0, z}, false, {1, 0, 0}, W * H);
-    add_part(m, {-x, 0, 0}, {0, y, 0}, {0, 0, z}, false, {-1, 0, 0}, W * H);
-    add_part(m, {0, y, 0}, {x, 0, 0}, {0, 0, z}, false, {0, 1, 0}, L * H);
-    add_part(m, {0, -y, 0}, {x, 0, 0}, {0, 0, z}, false, {0, -1, 0}, L * H);
+    add_part(m, {x, 0, -z + 0.5 * h[0]}, {0, y, 0}, {0, 0, 0.5 * h[0]}, false, {1, 0, 0}, W * h[0]);
+    add_part(m, {0, y, -z + 0.5 * h[1]}, {x, 0, 0}, {0, 0, 0.5 * h[1]}, false, {0, 1, 0}, L * h[1]);
+    add_part(m, {-x, 0, -z + 0.5 * h[2]}, {0, y, 0}, {0, 0, 0.5 * h[2]}, false, {-1, 0, 0}, W * h[2]);
+    add_part(m, {0, -y, -z + 0.5 * h[3]}, {x, 0, 0}, {0, 0, 0.5 * h[3]}, false, {0, -1, 0}, L * h[3]);
     m.half_extent = {x, y, z};
+    m.side_heights = h;
     m.share = LG_SHARE_BOX;
   } else if (s.shape == "cylinder") {
     const double r = 0.5 * L, z = 0.5 * H;

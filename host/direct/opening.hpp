@@ -12,6 +12,7 @@
 #include <luxgrid/photometry.hpp>
 #include <luxgrid/scene.hpp>
 
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -34,6 +35,7 @@ struct OpeningModel {
   Vec3 half_extent{0, 0, 0};  ///< half sizes of its bounding box in the luminaire's frame
   std::vector<OpeningPart> parts;
   int share = LG_SHARE_ALL;  ///< LG_SHARE_* (kernels/luxgrid_types.h)
+  std::array<double, 4> side_heights{0, 0, 0, 0};  ///< a box's luminous sides (+x, +y, -x, -y)
   bool is_point() const { return parts.empty(); }
 };
 

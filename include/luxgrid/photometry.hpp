@@ -17,7 +17,10 @@ namespace luxgrid {
 struct LuminousOpening {
   double width = 0.0;
   double length = 0.0;
-  double height = 0.0;
+  double height = 0.0;  ///< IES: the height; EULUMDAT: the height of the luminous side facing C0
+  /// EULUMDAT: the heights of the luminous sides facing C90, C180 and C270 (fields 19-21), in
+  /// metres; unset for IES, whose one height holds for every side.
+  std::optional<std::array<double, 3>> other_side_heights;
 };
 
 /// Flux integrated from the candela table over the sphere (exact integral of the bilinear
@@ -79,7 +82,11 @@ struct OpeningShape {
   std::string shape = "point";
   double length = 0.0;
   double width = 0.0;
-  double height = 0.0;
+  double height = 0.0;  ///< the tallest luminous side
+  /// A box's luminous sides facing C0 (+x), C90 (+y), C180 (-x) and C270 (-y): their heights,
+  /// from the bottom face up. All equal to `height` except for EULUMDAT files that give them
+  /// apart.
+  std::array<double, 4> side_heights{0.0, 0.0, 0.0, 0.0};
 };
 
 /// The file's luminous opening as a shape. IES: length along C0, width along C90, height,
