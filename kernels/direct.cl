@@ -808,50 +808,62 @@ __kernel void lg_direct_far8(__constant const lg_face* faces, LG_LUM_SPACE const
       const float8 z0 = tg * wg, z1 = (1.0f - tg) * wg;
       const float8 shift_g = (LG_RAD_TO_DEG / 24.0f) * (dudu * gu2 + dvdv * gv2);
       const float8 shift_c = (LG_RAD_TO_DEG / 24.0f) * (dudu * cu2 + dvdv * cv2);
-      const lg_trap8 Tg = lg_trap8_of(aGu, aGv), Tc = lg_trap8_of(aCu, aCv);
-      const float8 pg0 = lg_trap8_phi(Tg, z0 + shift_g), pg1 = lg_trap8_phi(Tg, z1 - shift_g);
-      const float8 pc0 = lg_trap8_phi(Tc, tc * wc + shift_c), pc1 = lg_trap8_phi(Tc, (1.0f - tc) * wc - shift_c);
-      const float8 lit_mean = centre_i + slope_g * shift_g + slope_c * shift_c + twist * (Gu * Cu + Gv * Cv) * (1.0f / 12.0f) +
-                              kg0 * pg0 + kg1 * pg1 + kc0 * pc0 + kc1 * pc1;
-      /* The step: taken away inside the range, the lit sliver alone outside it. */
-      const float8 step_in = select(select((float8)(0.0f), low, lo_at0), high, hi_at1);
-      const float8 z_in = select(select((float8)(0.0f), z0 + shift_g, lo_at0), z1 - shift_g, hi_at1);
-      const float8 step_out = select(high, low, hi_at0);
-      const float8 z_out = select(z1 - shift_g, z0 + shift_g, hi_at0);
-      const float8 step = select(step_out, step_in, lit);
-      const float8 step_z = select(z_out, z_in, lit);
-      const int8 hi_step = select(hi_at0, hi_at1, lit);
-      const int planar_hi = fabs(L.g_lit_hi - 90.0f) < 1e-4f, planar_lo = fabs(L.g_lit_lo - 90.0f) < 1e-4f;
-      const int8 planar = select((int8)(planar_lo ? -1 : 0), (int8)(planar_hi ? -1 : 0), hi_step);
-      const float8 az = fabs(eu.z) * F.du, bz = fabs(ev.z) * F.dv;
-      const lg_trap8 Tp = lg_trap8_of(az, bz);
-      const float8 beyond_plane = lg_trap8_survival(Tp, select(lz, -lz, hi_step));
-      const float8 surv = select(lg_trap8_survival(Tg, step_z), select(1.0f - beyond_plane, beyond_plane, lit), planar);
-      const float8 mean_i = select(step_out * surv + select(kg1 * pg1, kg0 * pg0, hi_at0), lit_mean - step_in * surv, lit);
       const float8 mu = -3.0f * a * F.du * inv_r * inv_r, mv = -3.0f * b * F.dv * inv_r * inv_r;
-      const float8 k_g = lg_regression8(mu, mv, Gu, Gv), k_c = lg_regression8(mu, mv, Cu, Cv);
-      const float8 rg0 = lg_trap8_ramp(Tg, z0 + shift_g), rg1 = lg_trap8_ramp(Tg, z1 - shift_g);
-      const float8 lit_cov = (1.0f / 12.0f) * ((slope_g * Gu + slope_c * Cu) * mu + (slope_g * Gv + slope_c * Cv) * mv) +
-                             k_g * (kg1 * rg1 - kg0 * rg0) +
-                             k_c * (kc1 * lg_trap8_ramp(Tc, (1.0f - tc) * wc - shift_c) - kc0 * lg_trap8_ramp(Tc, tc * wc + shift_c));
-      const float8 k_p = lg_regression8(mu, mv, (float8)(eu.z * F.du), (float8)(ev.z * F.dv));
-      const float8 beyond_m = select(-k_p, k_p, hi_step) * lg_trap8_step(Tp, select(lz, -lz, hi_step));
-      const float8 side = select(select((float8)(1.0f), (float8)(-1.0f), hi_at0), select((float8)(-1.0f), (float8)(1.0f), hi_at1), lit);
-      const float8 region = select(side * k_g * lg_trap8_step(Tg, step_z), select(-beyond_m, beyond_m, lit), planar);
-      const float8 cov = select(select(k_g * kg1 * rg1, -k_g * kg0 * rg0, hi_at0), lit_cov, lit) + select(step, -step, lit) * region;
       const float8 q = (F.du + F.dv) * inv_r;
       const float8 half_g = 0.5f * span_g + eps_g + fabs(shift_g), half_c = 0.5f * span_c + eps_c + fabs(shift_c);
-      const float8 kinks_g = select((float8)(0.0f), fabs(kg0), z0 < half_g) + select((float8)(0.0f), fabs(kg1), z1 < half_g);
-      const float8 kinks_c = select((float8)(0.0f), fabs(kc0), tc * wc < half_c) +
-                             select((float8)(0.0f), fabs(kc1), (1.0f - tc) * wc < half_c);
-      const float8 hi_g = fmax(aGu, aGv);
-      const float8 step_left = select((float8)(0.0f), fabs(step) * select((float8)(1.0f), fmin(eps_g / hi_g, 1.0f), hi_g > 0.0f),
-                                      (fabs(step_z) < half_g) & ~planar);
-      const float8 curv_g = LG_RAD_TO_DEG * (fabs(gu2) * dudu + fabs(gv2) * dvdv + fabs(guv) * dudv);
-      const float8 curv_c = LG_RAD_TO_DEG * (fabs(cu2) * dudu + fabs(cv2) * dvdv + fabs(cuv) * dudv);
-      const float8 left = 0.02f * (kinks_g * curv_g + kinks_c * curv_c) + step_left +
-                          0.25f * q * (fabs(kg0) * pg0 + fabs(kg1) * pg1 + fabs(kc0) * pc0 + fabs(kc1) * pc1 + fabs(step) * surv) +
-                          q * q * (fabs(slope_g) * eps_g + fabs(slope_c) * eps_c);
+      /* The corrections that hold everywhere: the slopes times the mean shifts, the twist times
+       * the covariance of the angles, the slopes' covariance with the geometric factor. */
+      const float8 smooth_mean = centre_i + slope_g * shift_g + slope_c * shift_c + twist * (Gu * Cu + Gv * Cv) * (1.0f / 12.0f);
+      const float8 smooth_cov = (1.0f / 12.0f) * ((slope_g * Gu + slope_c * Cu) * mu + (slope_g * Gv + slope_c * Cv) * mv);
+      const float8 smooth_left = q * q * (fabs(slope_g) * eps_g + fabs(slope_c) * eps_c);
+      /* A lane is quiet when no node of the table and no end of the measured range lies within
+       * the cell's span of angles: then every trapezoid moment below is exactly 0 (each kink is
+       * at least half the span away, lg_trap8_moments' "none"), and the terms above are the
+       * whole rule. A work item whose modelled lanes are all quiet skips the moments. */
+      const int8 quiet = lit & ~(lo_at0 | lo_at1 | hi_at0 | hi_at1) & (z0 >= half_g) & (z1 >= half_g) &
+                         (L.n_c <= 2 ? (int8)(-1) : (tc * wc >= half_c) & ((1.0f - tc) * wc >= half_c));
+      float8 mean_i = smooth_mean, cov = smooth_cov, left = smooth_left;
+      if (any(~quiet & holds & ~dark & in_band & valid)) {
+        const lg_trap8 Tg = lg_trap8_of(aGu, aGv), Tc = lg_trap8_of(aCu, aCv);
+        const float8 pg0 = lg_trap8_phi(Tg, z0 + shift_g), pg1 = lg_trap8_phi(Tg, z1 - shift_g);
+        const float8 pc0 = lg_trap8_phi(Tc, tc * wc + shift_c), pc1 = lg_trap8_phi(Tc, (1.0f - tc) * wc - shift_c);
+        const float8 lit_mean = smooth_mean + kg0 * pg0 + kg1 * pg1 + kc0 * pc0 + kc1 * pc1;
+        /* The step: taken away inside the range, the lit sliver alone outside it. */
+        const float8 step_in = select(select((float8)(0.0f), low, lo_at0), high, hi_at1);
+        const float8 z_in = select(select((float8)(0.0f), z0 + shift_g, lo_at0), z1 - shift_g, hi_at1);
+        const float8 step_out = select(high, low, hi_at0);
+        const float8 z_out = select(z1 - shift_g, z0 + shift_g, hi_at0);
+        const float8 step = select(step_out, step_in, lit);
+        const float8 step_z = select(z_out, z_in, lit);
+        const int8 hi_step = select(hi_at0, hi_at1, lit);
+        const int planar_hi = fabs(L.g_lit_hi - 90.0f) < 1e-4f, planar_lo = fabs(L.g_lit_lo - 90.0f) < 1e-4f;
+        const int8 planar = select((int8)(planar_lo ? -1 : 0), (int8)(planar_hi ? -1 : 0), hi_step);
+        const float8 az = fabs(eu.z) * F.du, bz = fabs(ev.z) * F.dv;
+        const lg_trap8 Tp = lg_trap8_of(az, bz);
+        const float8 beyond_plane = lg_trap8_survival(Tp, select(lz, -lz, hi_step));
+        const float8 surv = select(lg_trap8_survival(Tg, step_z), select(1.0f - beyond_plane, beyond_plane, lit), planar);
+        mean_i = select(step_out * surv + select(kg1 * pg1, kg0 * pg0, hi_at0), lit_mean - step_in * surv, lit);
+        const float8 k_g = lg_regression8(mu, mv, Gu, Gv), k_c = lg_regression8(mu, mv, Cu, Cv);
+        const float8 rg0 = lg_trap8_ramp(Tg, z0 + shift_g), rg1 = lg_trap8_ramp(Tg, z1 - shift_g);
+        const float8 lit_cov = smooth_cov + k_g * (kg1 * rg1 - kg0 * rg0) +
+                               k_c * (kc1 * lg_trap8_ramp(Tc, (1.0f - tc) * wc - shift_c) - kc0 * lg_trap8_ramp(Tc, tc * wc + shift_c));
+        const float8 k_p = lg_regression8(mu, mv, (float8)(eu.z * F.du), (float8)(ev.z * F.dv));
+        const float8 beyond_m = select(-k_p, k_p, hi_step) * lg_trap8_step(Tp, select(lz, -lz, hi_step));
+        const float8 side = select(select((float8)(1.0f), (float8)(-1.0f), hi_at0), select((float8)(-1.0f), (float8)(1.0f), hi_at1), lit);
+        const float8 region = select(side * k_g * lg_trap8_step(Tg, step_z), select(-beyond_m, beyond_m, lit), planar);
+        cov = select(select(k_g * kg1 * rg1, -k_g * kg0 * rg0, hi_at0), lit_cov, lit) + select(step, -step, lit) * region;
+        const float8 kinks_g = select((float8)(0.0f), fabs(kg0), z0 < half_g) + select((float8)(0.0f), fabs(kg1), z1 < half_g);
+        const float8 kinks_c = select((float8)(0.0f), fabs(kc0), tc * wc < half_c) +
+                               select((float8)(0.0f), fabs(kc1), (1.0f - tc) * wc < half_c);
+        const float8 hi_g = fmax(aGu, aGv);
+        const float8 step_left = select((float8)(0.0f), fabs(step) * select((float8)(1.0f), fmin(eps_g / hi_g, 1.0f), hi_g > 0.0f),
+                                        (fabs(step_z) < half_g) & ~planar);
+        const float8 curv_g = LG_RAD_TO_DEG * (fabs(gu2) * dudu + fabs(gv2) * dvdv + fabs(guv) * dudv);
+        const float8 curv_c = LG_RAD_TO_DEG * (fabs(cu2) * dudu + fabs(cv2) * dvdv + fabs(cuv) * dudv);
+        left = 0.02f * (kinks_g * curv_g + kinks_c * curv_c) + step_left +
+               0.25f * q * (fabs(kg0) * pg0 + fabs(kg1) * pg1 + fabs(kc0) * pc0 + fabs(kc1) * pc1 + fabs(step) * surv) +
+               smooth_left;
+      }
       float8 value = select(select(centre_i * geometric * mean, geometric * (mean * mean_i + cov), holds), (float8)(0.0f), dark);
       float8 bound = select(select((float8)(INFINITY), fabs(geometric * mean) * left, holds), (float8)(0.0f), dark);
       if (lum->share != LG_SHARE_ALL) {

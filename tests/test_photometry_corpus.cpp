@@ -5,12 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -153,14 +153,12 @@ std::string expected_format(const std::string& manifest_format) {
 std::string expected_symmetry(const Row& row) {
   const std::string& range = row.at("horizontal_range");
   if (row.at("format") == "ldt") {
-    const std::smatch m = [&] {
-      std::smatch mm;
-      std::regex_search(range, mm, std::regex("Isym=(\\d)"));
-      return mm;
-    }();
-    const int isym = std::stoi(m[1]);
+    // "... Isym=N ...": the digit after the key.
+    const std::size_t at = range.find("Isym=");
+    const int isym = at == std::string::npos || at + 5 >= range.size() ? -1 : range[at + 5] - '0';
+    if (isym < 0 || isym > 4) ADD_FAILURE() << "MANIFEST range without Isym=0..4: " << range;
     const char* names[] = {"none", "rotational", "c0-c180", "c90-c270", "quadrant"};
-    return names[isym];
+    return isym < 0 || isym > 4 ? "?" : names[isym];
   }
   const bool type_c = row.at("photometric_type").rfind("C", 0) == 0;
   if (!type_c) return range == "0..90" ? "c0-c180" : "none";  // lateral symmetry of type A/B
@@ -173,10 +171,16 @@ std::string expected_symmetry(const Row& row) {
 
 int expected_n_c(const Row& row) {
   if (row.at("format") == "ldt") {
-    std::smatch m;
+    // "... N of M C planes stored ...": the number before " of ".
     const std::string& range = row.at("horizontal_range");
-    std::regex_search(range, m, std::regex("(\\d+) of \\d+ C planes stored"));
-    return std::stoi(m[1]);
+    const std::size_t of = range.find(" of ");
+    std::size_t begin = of;
+    while (begin != std::string::npos && begin > 0 && std::isdigit(static_cast<unsigned char>(range[begin - 1]))) --begin;
+    if (of == std::string::npos || begin == of || range.find("C planes stored", of) == std::string::npos) {
+      ADD_FAILURE() << "MANIFEST range without 'N of M C planes stored': " << range;
+      return -1;
+    }
+    return std::stoi(range.substr(begin, of - begin));
   }
   return std::stoi(row.at("n_horizontal"));
 }
