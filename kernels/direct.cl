@@ -408,9 +408,9 @@ LG_INLINE float lg_far_table_illuminance(LG_LUM_SPACE const lg_luminaire* lum, l
  * front, and averaged over the cell in closed form: the distance of a point of the cell is
  * ahead + Y, Y trapezoidal (lg_trap_moments). Host copy: far_value in direct_reference.cpp. */
 LG_INLINE float lg_cell_share(LG_LUM_SPACE const lg_luminaire* lum, float3 centre, float3 u, float3 v, float du, float dv) {
+  if (lum->share == LG_SHARE_ALL) return 1.0f;
   const float3 f = lum->facing.xyz;
   const float k = lg_part_share(lum, lg_to_local(lum, centre));
-  if (lum->share == LG_SHARE_ALL) return k;
   const float ahead = dot(f, centre - lum->position.xyz);
   const float a = fabs(dot(f, u)) * du, b = fabs(dot(f, v)) * dv;
   const float reach = 0.5f * (a + b);
@@ -722,7 +722,7 @@ __kernel void lg_direct_far8(__constant const lg_face* faces, LG_LUM_SPACE const
   for (int b = 0; b < luminaire_count; b += lums[b].block) {
     /* The band of each lane's centre; the block runs when any lane uses it. */
     int8 in_band = (int8)(-1);
-    if (!(lums[b].extent.w <= 0.0f && lums[b].facing.w == INFINITY)) {
+    if (lg_is_opening_point(&lums[b])) {
       float cxs[8], cys[8], czs[8];
       int bands[8];
       vstore8(cx, 0, cxs);
@@ -939,42 +939,45 @@ __kernel void lg_direct_refine(__constant const lg_face* faces, LG_LUM_SPACE con
   float cached_value[LG_REFINE_CACHE], cached_screen[LG_REFINE_CACHE];
   const float reach = 0.5f * (F.du + F.dv);
   float root_sum = 0.0f;
-  for (int k = 0; k < luminaire_count; ++k) {
-    if (!lg_in_band(&lums[k - lums[k].in_block], centre) || lg_faces_away(&lums[k], centre, reach)) {
-      if (k < LG_REFINE_CACHE) cached_value[k] = 0.0f, cached_screen[k] = 0.0f;
-      continue;
-    }
-    float screen;
-    float4 split;
-    bool modelled;
-    const float value = lg_far_illuminance(&lums[k], lids[lums[k].lid], LG_LID_TABLE_ARGS, angles, luts, centre, u, v, n,
-                                           F.du, F.dv, false, &screen, &split, &modelled);
-    if (k < LG_REFINE_CACHE) cached_value[k] = value, cached_screen[k] = screen;
-    root_sum += sqrt(lums[k].position.w * screen);
-  }
-  float e = 0.0f;
-  for (int k = 0; k < luminaire_count; ++k) {
-    if (!lg_in_band(&lums[k - lums[k].in_block], centre) || lg_faces_away(&lums[k], centre, reach)) continue;
-    const lg_lid L = lids[lums[k].lid];
-    const float w = lums[k].position.w;
-    float far_value, screen;
-    if (k < LG_REFINE_CACHE) {
-      far_value = cached_value[k];
-      screen = cached_screen[k];
-    } else {
+  for (int b = 0; b < luminaire_count; b += lums[b].block) {
+    if (!lg_in_band(&lums[b], centre)) continue;
+    for (int k = b; k < b + lums[b].block; ++k) {
+      if (lg_faces_away(&lums[k], centre, reach)) continue;
+      float screen;
       float4 split;
       bool modelled;
-      far_value = lg_far_illuminance(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, centre, u, v, n, F.du, F.dv, false,
-                                     &screen, &split, &modelled);
+      const float value = lg_far_illuminance(&lums[k], lids[lums[k].lid], LG_LID_TABLE_ARGS, angles, luts, centre, u, v, n,
+                                             F.du, F.dv, false, &screen, &split, &modelled);
+      if (k < LG_REFINE_CACHE) cached_value[k] = value, cached_screen[k] = screen;
+      root_sum += sqrt(lums[k].position.w * screen);
     }
-    const float share = root_sum > 0.0f ? tol * sqrt(w * screen) / root_sum : 0.0f;
-    const float3 d = centre - lums[k].position.xyz;
-    /* Only where this luminaire's own bound exceeds its share, or its near field holds the cell. */
-    const bool refine = lg_is_near_of(&lums[k], s, dot(d, d)) || w * screen > share;
-    const float value = refine ? lg_adaptive_illuminance(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, corner, u, v, n,
-                                                         F.du, F.dv, w > 0.0f ? share / w : 0.0f)
-                               : far_value;
-    e += w * value;
+  }
+  float e = 0.0f;
+  for (int b = 0; b < luminaire_count; b += lums[b].block) {
+    if (!lg_in_band(&lums[b], centre)) continue;
+    for (int k = b; k < b + lums[b].block; ++k) {
+      if (lg_faces_away(&lums[k], centre, reach)) continue;
+      const lg_lid L = lids[lums[k].lid];
+      const float w = lums[k].position.w;
+      float far_value, screen;
+      if (k < LG_REFINE_CACHE) {
+        far_value = cached_value[k];
+        screen = cached_screen[k];
+      } else {
+        float4 split;
+        bool modelled;
+        far_value = lg_far_illuminance(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, centre, u, v, n, F.du, F.dv, false,
+                                       &screen, &split, &modelled);
+      }
+      const float share = root_sum > 0.0f ? tol * sqrt(w * screen) / root_sum : 0.0f;
+      const float3 d = centre - lums[k].position.xyz;
+      /* Only where this luminaire's own bound exceeds its share, or its near field holds the cell. */
+      const bool refine = lg_is_near_of(&lums[k], s, dot(d, d)) || w * screen > share;
+      const float value = refine ? lg_adaptive_illuminance(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, corner, u, v, n,
+                                                           F.du, F.dv, w > 0.0f ? share / w : 0.0f)
+                                 : far_value;
+      e += w * value;
+    }
   }
   direct_lux[t] = e;
 }

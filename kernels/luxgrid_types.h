@@ -119,7 +119,7 @@ typedef struct {
   lg_float4 sides;     /* a box's luminous side heights facing its +x, +y, -x, -y (LG_SHARE_BOX) */
   lg_int lid;          /* index into the lg_lid table (the part's own table for boxes and cylinders) */
   lg_int block;        /* the number of entries in this entry's band */
-  lg_int in_block;     /* this entry's place in its band (the band starts at index - in_block) */
+  lg_int pad0;
   lg_int share;        /* LG_SHARE_*: how the part's share of the intensity is found */
 } lg_luminaire;
 

@@ -479,7 +479,7 @@ TEST_F(DirectKernel, OpeningsPortCheckHostFloatScalarLoopVsDevice) {
       {{1.5, 1.0, 2.6}, {0, 0, 20}, 1.0, 0, detail::make_opening_emitters(box)},
       {{4.5, 3.0, 2.5}, {0, 10, 30}, 2.0, 1, detail::make_opening_emitters(cyl)}};
   std::size_t entries = 0;
-  for (const auto& l : lums) entries += detail::device_entry_count(l);
+  for (const auto& l : lums) entries += detail::device_entry_count(l.opening.get());
   std::vector<double> twin;  // the same tables and entries on both paths: computed once
   for (const bool vector : {false, true}) {
     detail::DirectPathOverride path;

@@ -53,7 +53,8 @@ struct Surface {
   V normal;
   double area;
   double size_s, size_t;  // lengths along the two parameters, for the rule
-  int min_segments_s = 1;  // the cylinder's side: its share has a kink in the angle
+  int min_segments_s = 1;    // the cylinder's side: its share has a kink in the angle
+  bool normal_turns = false;  // the cylinder's side: the normal at (s, t) is (cos 2 pi s, sin 2 pi s, 0)
 };
 
 struct Opening {
@@ -89,9 +90,9 @@ Opening box(double L, double W, double H) {
   return o;
 }
 
-// A true cylinder: its side's normal turns with the angle, so the side is split into 48
-// angular strips, each integrated with its own normal at the strip's points (the share uses
-// each point's own normal; see `E` below).
+// A true cylinder: its side's normal turns with the angle, so the share at each point of the
+// side uses that point's own normal (see `E` below), and the angle is cut into at least 12
+// segments (24 for the finer estimate) because the share has a kink in it.
 Opening cylinder(double D, double H) {
   const double r = D / 2, z = H / 2;
   Opening o;
@@ -99,8 +100,8 @@ Opening cylinder(double D, double H) {
   o.surfaces.push_back({[=](double s, double t) {
                           return V{r * std::cos(2 * k_pi * s), r * std::sin(2 * k_pi * s), -z + H * t};
                         },
-                        [=](double, double) { return 2 * k_pi * r * H; }, {9, 9, 9} /* per point */, 2 * k_pi * r * H,
-                        k_pi * D, H, 12});
+                        [=](double, double) { return 2 * k_pi * r * H; }, {0, 0, 0} /* normal_turns */, 2 * k_pi * r * H,
+                        k_pi * D, H, 12, true});
   o.projected = [=](const V& d) { return k_pi * r * r * std::fabs(d[2]) + D * H * std::hypot(d[0], d[1]); };
   return o;
 }
@@ -118,7 +119,6 @@ double E(const Luminaire& l, const Mat3& R, const V& P, const V& n, double spaci
   for (const Surface& s : l.opening.surfaces) {
     const Rule a = composite(std::clamp(std::max(s.min_segments_s * density, static_cast<int>(std::ceil(s.size_s / spacing))), 1, 96), order);
     const Rule b = composite(std::clamp(static_cast<int>(std::ceil(s.size_t / spacing)), 1, 96), order);
-    const bool side_of_cylinder = s.normal[0] == 9;
     for (std::size_t i = 0; i < a.t.size(); ++i) {
       for (std::size_t j = 0; j < b.t.size(); ++j) {
         const V xl = s.point(a.t[i], b.t[j]);
@@ -133,10 +133,10 @@ double E(const Luminaire& l, const Mat3& R, const V& P, const V& n, double spaci
         const V dl{(R[0][0] * d[0] + R[1][0] * d[1] + R[2][0] * d[2]) / r, (R[0][1] * d[0] + R[1][1] * d[1] + R[2][1] * d[2]) / r,
                    (R[0][2] * d[0] + R[1][2] * d[1] + R[2][2] * d[2]) / r};
         double share_per_area;
-        if (s.normal == V{0, 0, 0}) {
+        if (s.normal == V{0, 0, 0} && !s.normal_turns) {
           share_per_area = 1 / s.area;
         } else {
-          const V nl = side_of_cylinder ? V{std::cos(2 * k_pi * a.t[i]), std::sin(2 * k_pi * a.t[i]), 0} : s.normal;
+          const V nl = s.normal_turns ? V{std::cos(2 * k_pi * a.t[i]), std::sin(2 * k_pi * a.t[i]), 0} : s.normal;
           const double c = dot(nl, dl);
           if (c <= 0) continue;
           share_per_area = c / l.opening.projected(dl);
@@ -191,7 +191,7 @@ class OpeningReference : public test::DeviceTest {
     EXPECT_TRUE(emitters != nullptr) << c.what;
     const detail::LuminaireInstance instance{c.lum.position, c.lum.rotation_deg, 1.0, 0, emitters};
     detail::DirectEngine engine(runtime(), grids, 0.85, std::max(0.9, c.lum.position[2]), distributions,
-                                detail::device_entry_count(instance));
+                                detail::device_entry_count(instance.opening.get()));
     engine.set_luminaires({instance});
     detail::DirectRun out;
     engine.run(out);
@@ -332,7 +332,7 @@ TEST_F(OpeningReference, EveryShapeConservesTheFlux) {
     const Room room{4.0, 3.0, 3.0};
     const auto grids = make_face_grids(room, 0.85, 0.05);
     const detail::LuminaireInstance instance{{2.0, 1.5, 2.4}, {10, 0, 30}, 1.0, 0, emitters};
-    detail::DirectEngine engine(runtime(), grids, 0.85, 2.4, {&p}, detail::device_entry_count(instance));
+    detail::DirectEngine engine(runtime(), grids, 0.85, 2.4, {&p}, detail::device_entry_count(instance.opening.get()));
     engine.set_luminaires({instance});
     detail::DirectRun out;
     engine.run(out, false);
@@ -341,7 +341,7 @@ TEST_F(OpeningReference, EveryShapeConservesTheFlux) {
     const double lm = integrate_flux(p).total_lm;
     EXPECT_NEAR(six, lm, 1e-3 * lm) << sh.what;
     std::printf("%-14s %3zu device entries: six faces %.2f lm, luminaire %.2f lm (%+.1e)\n", sh.what,
-                detail::device_entry_count(instance), six, lm, six / lm - 1);
+                detail::device_entry_count(instance.opening.get()), six, lm, six / lm - 1);
   }
 }
 

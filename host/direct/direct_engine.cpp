@@ -89,11 +89,6 @@ lg_luminaire device_entry(const LuminaireInstance& l, const Mat3& r) {
   return d;
 }
 
-Vec3 rotate(const Mat3& r, const Vec3& a) {
-  return {r[0][0] * a[0] + r[0][1] * a[1] + r[0][2] * a[2], r[1][0] * a[0] + r[1][1] * a[1] + r[1][2] * a[2],
-          r[2][0] * a[0] + r[2][1] * a[1] + r[2][2] * a[2]};
-}
-
 }  // namespace
 
 std::shared_ptr<const OpeningEmitters> make_opening_emitters(const Photometry& p) {
@@ -104,10 +99,10 @@ std::shared_ptr<const OpeningEmitters> make_opening_emitters(const Photometry& p
   return e;
 }
 
-std::size_t device_entry_count(const LuminaireInstance& l) {
-  if (!l.opening) return 1;
+std::size_t device_entry_count(const OpeningEmitters* opening) {
+  if (!opening) return 1;
   std::size_t n = 0;
-  for (const EmitterLevel& level : l.opening->levels) n += level.points.size();
+  for (const EmitterLevel& level : opening->levels) n += level.points.size();
   return n;
 }
 
@@ -121,18 +116,16 @@ void append_device_luminaires(const LuminaireInstance& l, std::vector<lg_luminai
   const OpeningEmitters& o = *l.opening;
   for (const EmitterLevel& level : o.levels) {
     const auto block = static_cast<cl_int>(level.points.size());
-    for (std::size_t i = 0; i < level.points.size(); ++i) {
-      const EmitterPoint& p = level.points[i];
+    for (const EmitterPoint& p : level.points) {
       const OpeningPart& part = o.model.parts[p.part];
       lg_luminaire d = base;
-      const Vec3 at = rotate(r, p.offset), n = rotate(r, part.normal);
+      const Vec3 at = to_room(r, p.offset), n = to_room(r, part.normal);
       d.position = to_float4(l.position[0] + at[0], l.position[1] + at[1], l.position[2] + at[2], l.candela_scale * p.weight);
       d.extent = to_float4(o.model.half_extent[0], o.model.half_extent[1], o.model.half_extent[2], level.e_lo);
       d.facing = to_float4(n[0], n[1], n[2], level.e_hi);
       d.sides = to_float4(o.model.side_heights[0], o.model.side_heights[1], o.model.side_heights[2], o.model.side_heights[3]);
       d.share = part.normal == Vec3{0, 0, 0} ? LG_SHARE_ALL : o.model.share;
       d.block = block;
-      d.in_block = static_cast<cl_int>(i);
       out.push_back(d);
     }
   }

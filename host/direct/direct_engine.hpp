@@ -45,8 +45,9 @@ std::vector<lg_face> make_face_table(const std::array<FaceGrid, k_face_count>& g
                                      double luminaire_plane_height);
 /// The luminaire's device entries: one for a point source, else its bands' points in order.
 void append_device_luminaires(const LuminaireInstance& l, std::vector<lg_luminaire>& out);
-/// How many device entries append_device_luminaires writes (fixed for a luminaire whatever its pose).
-std::size_t device_entry_count(const LuminaireInstance& l);
+/// How many device entries append_device_luminaires writes for a luminaire with this opening
+/// (null: a point source), whatever its pose.
+std::size_t device_entry_count(const OpeningEmitters* opening);
 /// The emitters of the file's luminous opening; null when it is a point.
 std::shared_ptr<const OpeningEmitters> make_opening_emitters(const Photometry& p);
 

@@ -339,8 +339,8 @@ Real far_table_value(const LumView<Real>& l, const FaceView<Real>& f, const V3<R
 // The part's share over a cell: lg_cell_share.
 template <class Real>
 Real cell_share(const LumView<Real>& l, const FaceView<Real>& f, const V3<Real>& centre) {
+  if (l.share_kind == LG_SHARE_ALL) return Real(1);
   const Real k = l.share(l.local(centre - l.position));
-  if (l.share_kind == LG_SHARE_ALL) return k;
   const Real ahead = l.facing.dot(centre - l.position);
   const Real a = std::fabs(l.facing.dot(f.u)) * f.du, b = std::fabs(l.facing.dot(f.v)) * f.dv;
   const Real reach = Real(0.5) * (a + b);

@@ -18,6 +18,12 @@ inline Vec3 to_local(const Mat3& r, const Vec3& d) {
           r[0][2] * d[0] + r[1][2] * d[1] + r[2][2] * d[2]};
 }
 
+/// Vector a of the luminaire frame expressed in the room: R a.
+inline Vec3 to_room(const Mat3& r, const Vec3& a) {
+  return {r[0][0] * a[0] + r[0][1] * a[1] + r[0][2] * a[2], r[1][0] * a[0] + r[1][1] * a[1] + r[1][2] * a[2],
+          r[2][0] * a[0] + r[2][1] * a[1] + r[2][2] * a[2]};
+}
+
 /// Photometric angles (degrees) of a local direction: C in [0, 360), gamma in [0, 180].
 inline std::array<double, 2> photometric_angles_deg(const Vec3& local) {
   const double rad = 180.0 / 3.14159265358979323846;

@@ -7,11 +7,6 @@ namespace luxgrid::detail {
 namespace {
 
 constexpr double k_pi = 3.14159265358979323846;
-constexpr double k_deg = k_pi / 180.0;
-// A cylinder's side is a ring of this many flat facets. Their circumradius makes the ring's
-// mean projected width (perimeter / pi) equal to the cylinder's diameter, so the ring emits
-// from where the cylinder does and its projected area is the cylinder's within 1.7 %.
-constexpr int k_cylinder_facets = LG_CYLINDER_FACETS;
 // The quadrature rule per axis of a part (docs/direct.md, "Luminous openings"): with q the
 // axis's length over the distance e from the opening, a midpoint's error in the illuminance
 // is below q^2 / 2, a 2-point Gauss rule's below q^4 / 20 and a 3-point rule's below q^6 / 100
@@ -139,7 +134,10 @@ OpeningModel opening_model(const OpeningShape& s) {
     const double r = 0.5 * L, z = 0.5 * H;
     add_part(m, {0, 0, -z}, {r, 0, 0}, {0, r, 0}, true, {0, 0, -1}, k_pi * r * r);
     add_part(m, {0, 0, z}, {r, 0, 0}, {0, r, 0}, true, {0, 0, 1}, k_pi * r * r);
-    const int n = k_cylinder_facets;
+    // A ring of LG_CYLINDER_FACETS flat facets. Their circumradius makes the ring's mean
+    // projected width (perimeter / pi) equal to the cylinder's diameter, so the ring emits from
+    // where the cylinder does and its projected area is the cylinder's within 1.7 %.
+    const int n = LG_CYLINDER_FACETS;
     const double side = k_pi * L / n;                           // the ring's perimeter is the cylinder's
     const double apothem = 0.5 * side / std::tan(k_pi / n);
     for (int k = 0; k < n; ++k) {

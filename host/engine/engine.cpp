@@ -120,7 +120,7 @@ struct Engine::Impl {
         e = found->second;
       }
       luminaire_opening.push_back(e);
-      entries += detail::device_entry_count({{}, {}, 1.0, 0, e});
+      entries += detail::device_entry_count(e.get());
     }
     direct = std::make_unique<detail::DirectEngine>(runtime, grids, bands.workplane_height, bands.luminaire_plane_height,
                                                      distributions, entries);
