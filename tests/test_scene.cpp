@@ -370,7 +370,7 @@ TEST_F(SceneTest, DuplicateKeys) {
 TEST_F(SceneTest, UnknownKeysAtEveryLevel) {
   json j = base;
   j["room"]["hieght"] = 3.0;
-  EXPECT_EQ(expect_refused(j, "/room/hieght"), "unknown key (expected one of length, width, height)");
+  EXPECT_EQ(expect_refused(j, "/room/hieght"), "unknown key (expected one of length, width, height, outline)");
   j = base;
   j["texel_sise"] = 0.05;
   EXPECT_EQ(expect_refused(j, "/texel_sise").rfind("unknown key (expected one of format, name, room,", 0), 0u);
@@ -787,6 +787,199 @@ TEST_F(SceneTest, LoadSceneMessagesUseThePathAsGiven) {
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()).rfind(path.string() + ": /maintenance_factor: ", 0), 0u) << e.what();
   }
+}
+
+
+// ---- Rooms of any shape, and obstacles (contract: "Rooms of any shape, and obstacles") -------
+
+json l_room(const json& base) {
+  json j = base;
+  j["room"] = json::parse(R"({"outline": [[0, 0], [8, 0], [8, 4], [4, 4], [4, 7], [0, 7]], "height": 3.0})");
+  j["luminaires"] = json::parse(R"([{"photometry": "lum/iso.ies", "position": [2.0, 2.0, 2.6]},
+                                    {"photometry": "lum/iso.ies", "position": [2.0, 5.5, 2.6]}])");
+  j["obstacles"] = json::parse(R"([
+    {"name": "desk-1", "position": [2.0, 1.5, 0.0], "size": [1.6, 0.8, 0.75], "rotation_z_deg": 0, "reflectance": 0.45},
+    {"name": "baffle", "position": [5.0, 2.0, 2.2], "size": [2.0, 0.05, 0.4],
+     "reflectance": {"top": 0.7, "bottom": 0.6, "sides": 0.5}}])");
+  j["sensors"] = json::parse(R"([{"name": "on-desk", "position": [2.0, 1.5, 0.75]}])");
+  return j;
+}
+
+TEST_F(SceneTest, ContractOutlineAndObstaclesLoad) {
+  const Scene s = parse(l_room(base));
+  ASSERT_EQ(s.room.outline.size(), 6u);
+  EXPECT_DOUBLE_EQ(s.room.outline[4][1], 7.0);
+  EXPECT_DOUBLE_EQ(s.room.height, 3.0);
+  ASSERT_EQ(s.obstacles.size(), 2u);
+  EXPECT_EQ(s.obstacles[0].name, "desk-1");
+  EXPECT_DOUBLE_EQ(s.obstacles[0].reflectance.top, 0.45);
+  EXPECT_DOUBLE_EQ(s.obstacles[0].reflectance.sides, 0.45);
+  EXPECT_DOUBLE_EQ(s.obstacles[1].reflectance.bottom, 0.6);
+  EXPECT_DOUBLE_EQ(s.obstacles[1].rotation_z_deg, 0.0);
+  EXPECT_FALSE(s.is_empty_box());
+  // Without "indirect", such a room is computed in radiosity mode.
+  EXPECT_EQ(s.indirect, luxgrid::IndirectMode::radiosity);
+  // A box room with an obstacle is not the Basic Method's empty box either.
+  json j = base;
+  j["obstacles"] = json::parse(R"([{"name": "d", "position": [3, 2, 0], "size": [1, 1, 0.7], "reflectance": 0.3}])");
+  EXPECT_EQ(parse(j).indirect, luxgrid::IndirectMode::radiosity);
+  // Round trip through the viewer's writer.
+  const Scene back = luxgrid::parse_scene(luxgrid::scene_to_json(s), "back.json", dir.path().string());
+  EXPECT_EQ(back.room.outline, s.room.outline);
+  ASSERT_EQ(back.obstacles.size(), 2u);
+  EXPECT_EQ(back.obstacles[1].name, "baffle");
+  EXPECT_DOUBLE_EQ(back.obstacles[1].reflectance.top, 0.7);
+  EXPECT_EQ(luxgrid::scene_geometry_key(back), luxgrid::scene_geometry_key(s));
+}
+
+TEST_F(SceneTest, BasicMethodIsRefusedForRoomsThatAreNotTheEmptyBox) {
+  json j = l_room(base);
+  j["indirect"] = "basic";
+  EXPECT_NE(expect_refused(j, "/indirect").find("empty rectangular room"), std::string::npos);
+  j = base;
+  j["indirect"] = "basic";
+  j["obstacles"] = json::parse(R"([{"name": "d", "position": [3, 2, 0], "size": [1, 1, 0.7], "reflectance": 0.3}])");
+  expect_refused(j, "/indirect");
+}
+
+TEST_F(SceneTest, OutlineRulesNameTheirPointer) {
+  json j = l_room(base);
+  j["room"]["length"] = 8;
+  expect_refused(j, "/room/length");
+  j = l_room(base);
+  j["room"]["outline"] = json::parse("[[0, 0], [1, 0]]");
+  EXPECT_NE(expect_refused(j, "/room/outline").find("3 to 64 vertices"), std::string::npos);
+  j["room"]["outline"] = json::parse("[[0, 0], [1, 0, 2], [1, 1]]");
+  expect_refused(j, "/room/outline/1");
+  j["room"]["outline"] = json::parse(R"([[0, 0], ["1", 0], [1, 1]])");
+  expect_refused(j, "/room/outline/1/0");
+  // A bow tie crosses itself.
+  j["room"]["outline"] = json::parse("[[0, 0], [8, 0], [0, 7], [8, 7]]");
+  EXPECT_NE(expect_refused(j, "/room/outline").find("not a simple polygon"), std::string::npos);
+  // An edge of 5 mm, from vertex 1 to vertex 2.
+  j["room"]["outline"] = json::parse("[[0, 0], [8, 0], [8, 0.005], [8, 7], [0, 7]]");
+  expect_refused(j, "/room/outline/1");
+  json many = json::array();
+  for (int k = 0; k < 65; ++k) many.push_back({10 * std::cos(k * 0.0966), 10 * std::sin(k * 0.0966)});
+  j["room"]["outline"] = many;
+  EXPECT_NE(expect_refused(j, "/room/outline").find("65 vertices (limit 64)"), std::string::npos);
+}
+
+TEST_F(SceneTest, ObstacleRulesNameTheirPointer) {
+  const auto with = [&](const char* obstacles) {
+    json j = l_room(base);
+    j["obstacles"] = json::parse(obstacles);
+    return j;
+  };
+  // In the L's notch (x > 4 and y > 4): outside the room.
+  expect_refused(with(R"([{"name": "d", "position": [6, 6, 0], "size": [1, 1, 0.7], "reflectance": 0.3}])"),
+                 "/obstacles/0/position");
+  // Through wall_1 (x = 8) by 10 cm.
+  EXPECT_NE(expect_refused(with(R"([{"name": "d", "position": [7.7, 2, 0], "size": [0.8, 1, 0.7], "reflectance": 0.3}])"),
+                           "/obstacles/0/position")
+                .find("not inside the room"),
+            std::string::npos);
+  // 0.5 mm through it counts as touching.
+  EXPECT_NO_THROW(parse(with(R"([{"name": "d", "position": [7.6005, 2, 0], "size": [0.8, 1, 0.7], "reflectance": 0.3}])")));
+  // Across the inner corner (4, 4), inside the bounding box but not the outline.
+  expect_refused(with(R"([{"name": "d", "position": [4, 4, 0], "size": [1, 1, 0.7], "reflectance": 0.3}])"),
+                 "/obstacles/0/position");
+  expect_refused(with(R"([{"name": "d", "position": [2, 2, 2.5], "size": [1, 1, 0.7], "reflectance": 0.3}])"),
+                 "/obstacles/0/size");
+  expect_refused(with(R"([{"name": "d", "position": [2, 2, -0.1], "size": [1, 1, 0.7], "reflectance": 0.3}])"),
+                 "/obstacles/0/position");
+  expect_refused(with(R"([{"name": "d", "position": [2, 2, 0], "size": [1, 1, 0.005], "reflectance": 0.3}])"),
+                 "/obstacles/0/size/2");
+  expect_refused(with(R"([{"name": "d", "position": [2, 2, 0], "size": [1, 1, 0.7], "reflectance": 1.0}])"),
+                 "/obstacles/0/reflectance/top");
+  expect_refused(with(R"([{"name": "d", "position": [2, 2, 0], "size": [1, 1, 0.7], "reflectance": {"top": 0.5, "bottom": 0.5}}])"),
+                 "/obstacles/0/reflectance/sides");
+  expect_refused(with(R"([{"name": "d", "position": [2, 2, 0], "size": [1, 1, 0.7], "reflectance": "white"}])"),
+                 "/obstacles/0/reflectance");
+  expect_refused(with(R"([{"name": "d", "position": [2, 2, 0], "size": [1, 1, 0.7]}])"), "/obstacles/0/reflectance");
+  expect_refused(with(R"([{"name": "a/b", "position": [2, 2, 0], "size": [1, 1, 0.7], "reflectance": 0.3}])"),
+                 "/obstacles/0/name");
+  expect_refused(with(R"([{"name": "d", "position": [2, 2, 0], "size": [1, 1, 0.7], "reflectance": 0.3, "colour": 1}])"),
+                 "/obstacles/0/colour");
+  // Two desks 2 cm into each other; touching desks are fine; a duplicate name is refused.
+  EXPECT_NE(expect_refused(with(R"([{"name": "a", "position": [2, 2, 0], "size": [1, 1, 0.7], "reflectance": 0.3},
+                                    {"name": "b", "position": [2.98, 2, 0], "size": [1, 1, 0.7], "reflectance": 0.3}])"),
+                           "/obstacles/1")
+                .find("overlaps \"a\" (/obstacles/0) by 20 mm"),
+            std::string::npos);
+  EXPECT_NO_THROW(parse(with(R"([{"name": "a", "position": [2, 2, 0], "size": [1, 1, 0.7], "reflectance": 0.3},
+                                 {"name": "b", "position": [3.0005, 2, 0], "size": [1, 1, 0.7], "reflectance": 0.3}])")));
+  // Turned 45 degrees at x = 0.3, a unit box's corner reaches x = 0.3 - sqrt(2)/2 < 0: through
+  // the wall. At x = 1 its corner reaches 1 + sqrt(2)/2 = 1.7071, 47.1 mm into a box whose face
+  // is at x = 2.16 - 0.5 = 1.66 (the separating axes' smallest overlap is along x).
+  EXPECT_NE(expect_refused(with(R"([{"name": "a", "position": [0.3, 2, 0], "size": [1, 1, 0.7], "rotation_z_deg": 45, "reflectance": 0.3},
+                                    {"name": "b", "position": [2.46, 2, 0], "size": [1, 1, 0.7], "reflectance": 0.3}])"),
+                           "/obstacles/0/position")
+                .find("not inside the room"),
+            std::string::npos);
+  EXPECT_NE(expect_refused(with(R"([{"name": "a", "position": [1.0, 2, 0], "size": [1, 1, 0.7], "rotation_z_deg": 45, "reflectance": 0.3},
+                                    {"name": "b", "position": [2.16, 2, 0], "size": [1, 1, 0.7], "reflectance": 0.3}])"),
+                           "/obstacles/1")
+                .find("by 47.1 mm"),
+            std::string::npos);
+  // Stacked boxes touch; one in the other's volume does not.
+  EXPECT_NO_THROW(parse(with(R"([{"name": "a", "position": [2, 2, 0], "size": [1, 1, 0.7], "reflectance": 0.3},
+                                 {"name": "b", "position": [2, 2, 0.7], "size": [0.5, 0.5, 0.5], "reflectance": 0.3}])")));
+  expect_refused(with(R"([{"name": "a", "position": [2, 2, 0], "size": [1, 1, 0.7], "reflectance": 0.3},
+                          {"name": "b", "position": [2, 2, 0.6], "size": [0.5, 0.5, 0.5], "reflectance": 0.3}])"),
+                 "/obstacles/1");
+  EXPECT_NE(expect_refused(with(R"([{"name": "a", "position": [2, 2, 0], "size": [1, 1, 0.7], "reflectance": 0.3},
+                                    {"name": "a", "position": [2, 5, 0], "size": [1, 1, 0.7], "reflectance": 0.3}])"),
+                           "/obstacles/1/name")
+                .find("already the name of /obstacles/0"),
+            std::string::npos);
+  json many = json::array();
+  for (int k = 0; k < 4097; ++k) many.push_back({{"name", "o" + std::to_string(k)}});
+  json j = l_room(base);
+  j["obstacles"] = many;
+  EXPECT_NE(expect_refused(j, "/obstacles").find("4097 obstacles (limit 4096)"), std::string::npos);
+}
+
+TEST_F(SceneTest, LuminairesAndSensorsKeepOutOfObstaclesAndInsideTheOutline) {
+  json j = l_room(base);
+  j["luminaires"][1]["position"] = json::array({6.0, 6.0, 2.6});  // the notch
+  EXPECT_NE(expect_refused(j, "/luminaires/1/position").find("outside the room's outline"), std::string::npos);
+  j = l_room(base);
+  j["luminaires"][1]["position"] = json::array({5.0, 2.0, 2.4});  // inside the baffle
+  EXPECT_NE(expect_refused(j, "/luminaires/1/position").find("inside obstacle \"baffle\" (/obstacles/1)"),
+            std::string::npos);
+  j = l_room(base);
+  j["luminaires"][1]["position"] = json::array({5.0, 2.0, 2.1998});  // 0.2 mm under it
+  EXPECT_NE(expect_refused(j, "/luminaires/1/position").find("0.2 mm from the obstacle \"baffle\""), std::string::npos);
+  j = l_room(base);
+  j["luminaires"][1]["position"] = json::array({4.0, 5.5, 2.6});  // on wall_3
+  expect_refused(j, "/luminaires/1/position");
+  j = l_room(base);
+  j["luminaires"][1]["position"] = json::array({3.9997, 5.5, 2.6});  // 0.3 mm from wall_3
+  EXPECT_NE(expect_refused(j, "/luminaires/1/position").find("mm from the nearest wall"), std::string::npos);
+  j = l_room(base);
+  j["sensors"][0]["position"] = json::array({2.0, 1.5, 0.5});  // in the desk
+  EXPECT_NE(expect_refused(j, "/sensors/0/position").find("inside obstacle \"desk-1\""), std::string::npos);
+  j = l_room(base);
+  j["sensors"][0]["position"] = json::array({4.0, 5.0, 1.0});  // on wall_3: allowed
+  EXPECT_NO_THROW(parse(j));
+  j["sensors"][0]["position"] = json::array({5.0, 5.0, 1.0});
+  EXPECT_NE(expect_refused(j, "/sensors/0/position").find("outside the room's outline"), std::string::npos);
+}
+
+TEST_F(SceneTest, TexelBudgetCountsObstacleFaces) {
+  // 20 x 20 x 3 m at 1 cm: the room alone has 3 * 2000^2 + 4 * 2000 * 300 = 14.4 M texels (fits
+  // the 16.78 M budget); a 14 x 14 x 1 m platform adds its top, 1400^2 = 1.96 M, and four sides
+  // of 1400 x 100: 0.56 M, so 16.92 M texels do not fit.
+  json j = base;
+  j["room"] = json::parse(R"({"length": 20, "width": 20, "height": 3})");
+  j["texel_size"] = 0.01;
+  j["indirect"] = "radiosity";
+  j["patch_size"] = 2.0;
+  EXPECT_NO_THROW(parse(j));
+  j["obstacles"] = json::parse(R"([{"name": "p", "position": [10, 10, 0], "size": [14, 14, 1], "reflectance": 0.3}])");
+  const std::string reason = expect_refused(j, "/texel_size");
+  EXPECT_NE(reason.find("asks for 1.7e7 texels"), std::string::npos) << reason;
 }
 
 }  // namespace

@@ -60,6 +60,18 @@ std::optional<IndirectMode> effective_mode(const Scene& scene, const EngineOptio
 // scene fails as InputError whether or not a device is present.
 Scene validated(Scene scene, const EngineOptions& options) {
   validate_scene(scene);
+  if (!scene.is_empty_box()) {
+    if (effective_mode(scene, options) == IndirectMode::basic)
+      throw InputError(scene.name + ": /indirect: --indirect basic: the CIE Basic Method assumes an empty rectangular "
+                                    "room; a room with an outline or obstacles is computed in radiosity mode");
+    // The scene is valid (its outline, obstacles and texel budget are checked above, and
+    // scene_faces() builds its faces and partial cells), but the direct kernels do not test
+    // occlusion and the engine's grids are still the box's seven faces: refuse rather than
+    // compute an empty box in its place (docs/geometry.md, "Status").
+    throw RuntimeError(scene.name + ": rooms with an outline or obstacles are validated, but their light is not "
+                                    "computed yet: the occlusion in the direct and radiosity stages is still to come "
+                                    "(docs/geometry.md)");
+  }
   if (effective_mode(scene, options) == IndirectMode::radiosity) {
     check_patch_budget(scene, scene.workplane_height, scene.effective_luminaire_plane_height());
   }

@@ -26,6 +26,8 @@
 #include <sstream>
 #include <string_view>
 
+#include <luxgrid/geometry.hpp>
+
 #include "host/scene/scene_text.hpp"
 
 namespace luxgrid {
@@ -41,6 +43,9 @@ constexpr std::size_t k_max_sensors = 100000;
 constexpr std::uintmax_t k_max_scene_file_bytes = 64u << 20;
 constexpr double k_min_patch_size_m = 0.01;
 constexpr double k_max_patch_size_m = 2.0;
+constexpr const char* k_basic_needs_a_box =
+    "\"basic\": the CIE Basic Method assumes an empty rectangular room; a room with an outline or obstacles "
+    "is computed in \"radiosity\" mode (its default)";
 
 [[noreturn]] void fail(const std::string& where, const std::string& pointer, const std::string& reason) {
   throw InputError(scene_text::one_line(where + ": " + pointer + ": " + reason));
@@ -51,35 +56,19 @@ std::string index_pointer(const char* array, std::size_t i) { return std::string
 // ---------------------------------------------------------------------------------------------
 // Texel budget
 
-/// Cells along one extent, as make_face_grids counts them (nu = max(1, ceil(a/t - 1e-6)), in
-/// double), but in long double where the double quotient would overflow.
-long double cells_along(double extent, double texel_size) {
-  const double q = extent / texel_size;
-  if (std::isnan(q)) return std::numeric_limits<long double>::infinity();
-  if (std::isfinite(q)) return std::max(1.0L, static_cast<long double>(std::ceil(q - 1e-6)));
-  const long double ql = static_cast<long double>(extent) / static_cast<long double>(texel_size);
-  return std::max(1.0L, std::ceil(ql - 1e-6L));
-}
+using Extents = std::vector<std::array<double, 2>>;
 
-/// Six faces plus the working plane. Never overflows into a wrong answer: an absurd request
-/// is at worst +inf (x86 long double even keeps counts up to 1e4932 finite for the message).
-long double texel_count_ld(const Room& r, double texel_size) {
-  if (!(texel_size > 0.0)) return std::numeric_limits<long double>::infinity();
-  const long double nl = cells_along(r.length, texel_size), nw = cells_along(r.width, texel_size),
-                    nh = cells_along(r.height, texel_size);
-  return 3.0L * nl * nw + 2.0L * nl * nh + 2.0L * nw * nh;  // floor, ceiling, workplane; 4 walls
-}
-
-bool texels_fit(const Room& r, double texel_size) {
-  return texel_count_ld(r, texel_size) <= static_cast<long double>(k_max_texels);
+bool texels_fit(const Extents& faces, double texel_size) {
+  return texel_count_of(faces, texel_size) <= static_cast<long double>(k_max_texels);
 }
 
 /// The smallest texel size with 3 significant digits whose grids fit the budget. The count is a
 /// non-increasing step function of the size, so bisection finds the threshold; rounding up to
 /// 3 digits then costs at most 1 % of resolution.
-double suggested_texel_size(const Room& r, double too_small) {
+double suggested_texel_size(const Extents& r, double too_small) {
   double lo = too_small;
-  double hi = std::max({r.length, r.width, r.height});  // every face is one cell: 7 texels
+  double hi = 0.0;  // every face is one cell
+  for (const auto& e : r) hi = std::max({hi, e[0], e[1]});
   while (!texels_fit(r, hi)) hi *= 2.0;
   for (int i = 0; i < 2000; ++i) {
     const double mid = std::sqrt(lo) * std::sqrt(hi);  // geometric: sizes span many decades
@@ -122,12 +111,12 @@ void check_vec3_finite(const std::string& where, const std::string& pointer, con
       fail(where, pointer, std::string("must be finite (") + axis[k] + " = " + number(v[k]) + ")");
 }
 
-/// `strict`: luminaires lie strictly inside the box; sensors may lie on its faces.
+/// `strict`: luminaires lie strictly inside the room; sensors may lie on its faces.
 void check_in_room(const std::string& where, const std::string& pointer, const Vec3& p, const Room& room, bool strict) {
   static constexpr const char* axis[3] = {"x", "y", "z"};
   static constexpr const char* extent_name[3] = {"length", "width", "height"};
   const double extent[3] = {room.length, room.width, room.height};
-  for (int k = 0; k < 3; ++k) {
+  for (int k = room.has_outline() ? 2 : 0; k < 3; ++k) {
     const std::string coord = std::string(axis[k]) + " = " + number(p[k]);
     const std::string bound = std::string(extent_name[k]) + " " + number(extent[k]);
     if (p[k] < 0.0) fail(where, pointer, "outside the room (" + coord + " < 0)");
@@ -136,6 +125,46 @@ void check_in_room(const std::string& where, const std::string& pointer, const V
       fail(where, pointer, "on the room's boundary, must be strictly inside (" + coord + " <= 0)");
     if (strict && p[k] == extent[k])
       fail(where, pointer, "on the room's boundary, must be strictly inside (" + coord + " >= " + bound + ")");
+  }
+  if (!room.has_outline()) return;
+  const Vec2 xy{p[0], p[1]};
+  const std::string at = "(x = " + number(p[0]) + ", y = " + number(p[1]) + ")";
+  if (distance_to_polygon_boundary(room.outline, xy) == 0.0) {
+    if (strict) fail(where, pointer, "on a wall of the room's outline, must be strictly inside " + at);
+    return;
+  }
+  if (!point_in_polygon(room.outline, xy)) fail(where, pointer, "outside the room's outline " + at);
+}
+
+/// A luminaire's photometric centre keeps k_min_luminaire_face_distance_m from every face of
+/// the room and of every obstacle, and lies outside every obstacle.
+void check_luminaire_clearance(const std::string& where, const std::string& pointer, const Vec3& p, const Scene& s) {
+  const auto too_near = [&](double d, const std::string& face) {
+    if (d >= k_min_luminaire_face_distance_m) return;
+    char mm[32];
+    std::snprintf(mm, sizeof mm, "%.3g", d * 1000.0);
+    fail(where, pointer,
+         std::string(mm) + " mm from the " + face + "; a luminaire's photometric centre must be at least " +
+             number(k_min_luminaire_face_distance_m * 1000.0) + " mm from every face");
+  };
+  const Room& room = s.room;
+  too_near(p[2], "floor");
+  too_near(room.height - p[2], "ceiling");
+  if (!room.has_outline()) {
+    // The near-field integral is accurate down to this distance (docs/direct.md); nearer,
+    // a texel's cell mean would rest on float sub-cell solid angles of a few micrometres.
+    too_near(p[0], "wall_x0");
+    too_near(room.length - p[0], "wall_x1");
+    too_near(p[1], "wall_y0");
+    too_near(room.width - p[1], "wall_y1");
+  } else {
+    too_near(distance_to_polygon_boundary(room.outline, {p[0], p[1]}), "nearest wall");
+  }
+  for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+    const double d = obstacle_signed_distance(s.obstacles[k], p);
+    const std::string which = "obstacle \"" + s.obstacles[k].name + "\" (" + index_pointer("obstacles", k) + ")";
+    if (d < 0.0) fail(where, pointer, "inside " + which);
+    too_near(d, which);
   }
 }
 
@@ -163,6 +192,83 @@ void check_photometry(const std::string& where, const LuminaireSpec& l, std::siz
   }
 }
 
+/// An obstacle's own numbers and name (before the texel budget, which counts its faces).
+void check_obstacle_numbers(const Scene& s, const std::string& where) {
+  if (s.obstacles.size() > k_max_obstacles)
+    fail(where, "/obstacles",
+         std::to_string(s.obstacles.size()) + " obstacles (limit " + std::to_string(k_max_obstacles) + ")");
+  std::map<std::string, std::size_t> names;
+  for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
+    const Obstacle& o = s.obstacles[i];
+    const std::string p = index_pointer("obstacles", i);
+    if (!usable_as_folder_name(o.name))
+      fail(where, p + "/name", "must be usable in a file name (not empty, \".\" or \"..\"; no '/', '\\' or control characters)");
+    if (const auto [it, fresh] = names.emplace(o.name, i); !fresh)
+      fail(where, p + "/name", "\"" + o.name + "\" is already the name of " + index_pointer("obstacles", it->second));
+    check_vec3_finite(where, p + "/position", o.position);
+    check_vec3_finite(where, p + "/size", o.size);
+    static constexpr const char* axis[3] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k)
+      if (!(o.size[static_cast<std::size_t>(k)] >= 0.01))
+        fail(where, p + "/size/" + std::to_string(k),
+             std::string("must be at least 0.01 m (") + axis[k] + " = " + number(o.size[static_cast<std::size_t>(k)]) + ")");
+    check_finite(where, p + "/rotation_z_deg", o.rotation_z_deg);
+    check_reflectance(where, p + "/reflectance/top", o.reflectance.top);
+    check_reflectance(where, p + "/reflectance/bottom", o.reflectance.bottom);
+    check_reflectance(where, p + "/reflectance/sides", o.reflectance.sides);
+  }
+}
+
+/// Obstacles lie inside the room and do not overlap each other's interior; within
+/// k_touch_tolerance_m they touch.
+void check_obstacle_placement(const Scene& s, const std::string& where) {
+  constexpr double tol = k_touch_tolerance_m;
+  const std::vector<Vec2> outline = room_outline_ccw(s.room);
+  std::vector<std::array<Vec2, 4>> prints;
+  prints.reserve(s.obstacles.size());
+  for (const Obstacle& o : s.obstacles) prints.push_back(obstacle_footprint(o));
+  for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
+    const Obstacle& o = s.obstacles[i];
+    const std::string p = index_pointer("obstacles", i);
+    const double z0 = o.position[2], z1 = o.position[2] + o.size[2];
+    if (z0 < -tol) fail(where, p + "/position", "below the floor (z = " + number(z0) + ")");
+    if (z1 > s.room.height + tol)
+      fail(where, p + "/size", "reaches above the ceiling (top at z = " + number(z1) + " > height " + number(s.room.height) + ")");
+    // The footprint shrunk by the tolerance lies wholly inside the outline.
+    Obstacle inset = o;
+    inset.size[0] -= 2 * tol;
+    inset.size[1] -= 2 * tol;
+    const std::array<Vec2, 4> q = obstacle_footprint(inset);
+    const double full = inset.size[0] * inset.size[1];
+    const double inside = area_inside_quad(outline, q);
+    if (!(inside >= full * (1.0 - 1e-9))) {
+      const double whole = o.size[0] * o.size[1];
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.3g m2 of its %.3g m2 footprint", whole - area_inside_quad(outline, obstacle_footprint(o)),
+                    whole);
+      fail(where, p + "/position", std::string("the box is not inside the room: ") + buf + " lie outside the room's outline");
+    }
+  }
+  for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
+    const Obstacle& a = s.obstacles[i];
+    const double ra = 0.5 * std::hypot(a.size[0], a.size[1]);
+    for (std::size_t j = 0; j < i; ++j) {
+      const Obstacle& b = s.obstacles[j];
+      const double rb = 0.5 * std::hypot(b.size[0], b.size[1]);
+      if (std::hypot(a.position[0] - b.position[0], a.position[1] - b.position[1]) >= ra + rb) continue;
+      const double dz = std::min(a.position[2] + a.size[2], b.position[2] + b.size[2]) - std::max(a.position[2], b.position[2]);
+      const double depth = std::min(dz, quad_penetration(prints[i], prints[j]));
+      if (depth > tol) {
+        char mm[32];
+        std::snprintf(mm, sizeof mm, "%.3g", depth * 1000.0);
+        fail(where, index_pointer("obstacles", i),
+             "\"" + a.name + "\" overlaps \"" + b.name + "\" (" + index_pointer("obstacles", j) + ") by " + mm +
+                 " mm; obstacles may touch (within 1 mm) but not overlap");
+      }
+    }
+  }
+}
+
 void check_rules(const Scene& s, const std::string& where, bool photometry_loaded) {
   if (s.format != k_format)
     fail(where, "/format", "unsupported format \"" + s.format + "\" (expected \"" + k_format + "\")");
@@ -172,19 +278,30 @@ void check_rules(const Scene& s, const std::string& where, bool photometry_loade
     fail(where, "/name", "must be usable as a folder name (not \".\" or \"..\"; no '/', '\\' or control characters)");
 
   const Room& room = s.room;
-  check_positive(where, "/room/length", room.length);
-  check_positive(where, "/room/width", room.width);
+  if (room.has_outline()) {
+    const OutlineCheck c = check_outline(room.outline);
+    if (!c.ok) fail(where, c.index >= 0 ? "/room/outline/" + std::to_string(c.index) : "/room/outline", c.reason);
+  } else {
+    check_positive(where, "/room/length", room.length);
+    check_positive(where, "/room/width", room.width);
+  }
   check_positive(where, "/room/height", room.height);
+  check_obstacle_numbers(s, where);
 
   // The budget comes first among the sizes: nothing below allocates per texel, and the caller
-  // allocates grids only after validation.
+  // allocates grids only after validation. It counts every face, obstacles' too.
   check_positive(where, "/texel_size", s.texel_size);
-  if (!texels_fit(room, s.texel_size)) {
-    fail(where, "/texel_size",
-         number(s.texel_size) + " m asks for " + scene_text::count(texel_count_ld(room, s.texel_size)) +
-             " texels (limit " + std::to_string(k_max_texels) + "); use texel_size >= " +
-             number(suggested_texel_size(room, s.texel_size)));
+  {
+    const Extents faces = scene_face_extents(s);
+    if (!texels_fit(faces, s.texel_size)) {
+      fail(where, "/texel_size",
+           number(s.texel_size) + " m asks for " + scene_text::count(texel_count_of(faces, s.texel_size)) +
+               " texels (limit " + std::to_string(k_max_texels) + "); use texel_size >= " +
+               number(suggested_texel_size(faces, s.texel_size)));
+    }
   }
+
+  check_obstacle_placement(s, where);
 
   // 0 <= workplane_height < luminaire_plane_height <= room height
   const double wp = s.workplane_height;
@@ -218,6 +335,8 @@ void check_rules(const Scene& s, const std::string& where, bool photometry_loade
 
   if (s.indirect != IndirectMode::basic && s.indirect != IndirectMode::radiosity)
     fail(where, "/indirect", "must be \"basic\" or \"radiosity\"");
+  if (s.indirect == IndirectMode::basic && !s.is_empty_box())
+    fail(where, "/indirect", k_basic_needs_a_box);
   check_finite(where, "/patch_size", s.patch_size);
   if (!(s.patch_size >= k_min_patch_size_m && s.patch_size <= k_max_patch_size_m))
     fail(where, "/patch_size", "must be in [0.01, 2] m (got " + number(s.patch_size) + ")");
@@ -232,22 +351,7 @@ void check_rules(const Scene& s, const std::string& where, bool photometry_loade
     if (l.photometry_path.empty()) fail(where, p + "/photometry", "must not be empty");
     check_vec3_finite(where, p + "/position", l.position);
     check_in_room(where, p + "/position", l.position, room, /*strict=*/true);
-    {
-      // The near-field integral is accurate down to this distance (docs/direct.md); nearer,
-      // a texel's cell mean would rest on float sub-cell solid angles of a few micrometres.
-      const double distance[6] = {l.position[2], room.height - l.position[2], l.position[0],
-                                  room.length - l.position[0], l.position[1], room.width - l.position[1]};
-      static constexpr const char* face[6] = {"floor", "ceiling", "wall_x0", "wall_x1", "wall_y0", "wall_y1"};
-      for (int f = 0; f < 6; ++f) {
-        if (distance[f] < k_min_luminaire_face_distance_m) {
-          char mm[32];
-          std::snprintf(mm, sizeof mm, "%.3g", distance[f] * 1000.0);
-          fail(where, p + "/position",
-               std::string(mm) + " mm from the " + face[f] + "; a luminaire's photometric centre must be at least " +
-                   number(k_min_luminaire_face_distance_m * 1000.0) + " mm from every face");
-        }
-      }
-    }
+    check_luminaire_clearance(where, p + "/position", l.position, s);
     if (l.position[2] <= wp)
       fail(where, p + "/position",
            "not above the working plane (z = " + number(l.position[2]) + " <= workplane_height " + number(wp) + ")");
@@ -276,6 +380,11 @@ void check_rules(const Scene& s, const std::string& where, bool photometry_loade
     const std::string p = index_pointer("sensors", i);
     check_vec3_finite(where, p + "/position", sensor.position);
     check_in_room(where, p + "/position", sensor.position, room, /*strict=*/false);
+    for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+      if (obstacle_signed_distance(s.obstacles[k], sensor.position) < 0.0)
+        fail(where, p + "/position",
+             "inside obstacle \"" + s.obstacles[k].name + "\" (" + index_pointer("obstacles", k) + ")");
+    }
     check_vec3_finite(where, p + "/normal", sensor.normal);
     const double len = std::hypot(sensor.normal[0], sensor.normal[1], sensor.normal[2]);
     if (!(std::abs(len - 1.0) <= 1e-6))
@@ -485,16 +594,32 @@ Scene read_scene_json(const json& doc, const std::string& where) {
   }
   in.object(doc, "",
             {"format", "name", "room", "workplane_height", "luminaire_plane_height", "reflectance",
-             "maintenance_factor", "texel_size", "indirect", "patch_size", "luminaires", "sensors"});
+             "maintenance_factor", "texel_size", "indirect", "patch_size", "luminaires", "sensors", "obstacles"});
 
   const auto name = doc.find("name");
   s.name = name != doc.end() ? in.string(*name, "/name") : default_name(where);
   if (s.name.empty()) fail(where, "/name", "must not be empty");
 
   const json& room = in.required(doc, "", "room");
-  in.object(room, "/room", {"length", "width", "height"});
-  s.room.length = in.number(in.required(room, "/room", "length"), "/room/length");
-  s.room.width = in.number(in.required(room, "/room", "width"), "/room/width");
+  in.object(room, "/room", {"length", "width", "height", "outline"});
+  if (const auto outline = room.find("outline"); outline != room.end()) {
+    for (const char* key : {"length", "width"})
+      if (room.contains(key))
+        fail(where, std::string("/room/") + key, "not allowed with /room/outline (the outline gives the floor plan)");
+    const json& points = in.array(*outline, "/room/outline", k_max_outline_vertices, "vertices");
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const std::string pk = "/room/outline/" + std::to_string(k);
+      const json& v = points[k];
+      if (!v.is_array() || v.size() != 2)
+        fail(where, pk, std::string("expected an array of 2 numbers [x, y], got ") +
+                            (v.is_array() ? "an array of " + std::to_string(v.size()) : std::string(v.type_name())));
+      s.room.outline.push_back({in.number(v[0], pk + "/0"), in.number(v[1], pk + "/1")});
+    }
+    if (s.room.outline.empty()) fail(where, "/room/outline", "needs 3 to 64 vertices (got 0)");
+  } else {
+    s.room.length = in.number(in.required(room, "/room", "length"), "/room/length");
+    s.room.width = in.number(in.required(room, "/room", "width"), "/room/width");
+  }
   s.room.height = in.number(in.required(room, "/room", "height"), "/room/height");
 
   in.number_if(doc, "", "workplane_height", s.workplane_height);
@@ -537,6 +662,36 @@ Scene read_scene_json(const json& doc, const std::string& where) {
     }
     s.luminaires.push_back(std::move(l));
   }
+
+  if (const auto it = doc.find("obstacles"); it != doc.end()) {
+    const json& boxes = in.array(*it, "/obstacles", k_max_obstacles, "obstacles");
+    s.obstacles.reserve(boxes.size());
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+      const std::string p = index_pointer("obstacles", i);
+      const json& j = boxes[i];
+      in.object(j, p, {"name", "position", "size", "rotation_z_deg", "reflectance"});
+      Obstacle o;
+      o.name = in.string(in.required(j, p, "name"), p + "/name");
+      o.position = in.vec3(in.required(j, p, "position"), p + "/position");
+      o.size = in.vec3(in.required(j, p, "size"), p + "/size");
+      in.number_if(j, p, "rotation_z_deg", o.rotation_z_deg);
+      const json& r = in.required(j, p, "reflectance");
+      if (r.is_number()) {
+        o.reflectance.top = o.reflectance.bottom = o.reflectance.sides = r.get<double>();
+      } else if (r.is_object()) {
+        const std::string pr = p + "/reflectance";
+        in.object(r, pr, {"top", "bottom", "sides"});
+        o.reflectance.top = in.number(in.required(r, pr, "top"), pr + "/top");
+        o.reflectance.bottom = in.number(in.required(r, pr, "bottom"), pr + "/bottom");
+        o.reflectance.sides = in.number(in.required(r, pr, "sides"), pr + "/sides");
+      } else {
+        fail(where, p + "/reflectance", std::string("expected a number or an object {top, bottom, sides}, got ") + r.type_name());
+      }
+      s.obstacles.push_back(std::move(o));
+    }
+  }
+  // The Basic Method assumes the empty box: any other room defaults to radiosity (contract).
+  if (doc.find("indirect") == doc.end() && !s.is_empty_box()) s.indirect = IndirectMode::radiosity;
 
   if (const auto it = doc.find("sensors"); it != doc.end()) {
     const json& sensors = in.array(*it, "/sensors", k_max_sensors, "sensors");
@@ -619,7 +774,9 @@ double Scene::effective_luminaire_plane_height() const {
 }
 
 long long requested_texel_count(const Room& room, double texel_size) {
-  const long double n = texel_count_ld(room, texel_size);
+  Scene box;
+  box.room = room;
+  const long double n = texel_count_of(scene_face_extents(box), texel_size);
   if (!(n < static_cast<long double>(std::numeric_limits<long long>::max())))
     return std::numeric_limits<long long>::max();
   return static_cast<long long>(n);
@@ -666,8 +823,13 @@ std::string scene_to_json(const Scene& s) {
   j["format"] = s.format;
   j["name"] = s.name;
   j["room"] = ordered::object();
-  j["room"]["length"] = s.room.length;
-  j["room"]["width"] = s.room.width;
+  if (s.room.has_outline()) {
+    ordered& outline = j["room"]["outline"] = ordered::array();
+    for (const Vec2& v : s.room.outline) outline.push_back(ordered::array({v[0], v[1]}));
+  } else {
+    j["room"]["length"] = s.room.length;
+    j["room"]["width"] = s.room.width;
+  }
   j["room"]["height"] = s.room.height;
   j["workplane_height"] = s.workplane_height;
   j["luminaire_plane_height"] = optional(s.luminaire_plane_height);  // null: mean luminaire z
@@ -691,6 +853,18 @@ std::string scene_to_json(const Scene& s) {
     o["multiplier"] = l.multiplier;
     o["point_source"] = l.point_source;
     lums.push_back(std::move(o));
+  }
+  if (!s.obstacles.empty()) {
+    ordered& boxes = j["obstacles"] = ordered::array();
+    for (const Obstacle& o : s.obstacles) {
+      ordered b = ordered::object();
+      b["name"] = o.name;
+      b["position"] = vec3(o.position);
+      b["size"] = vec3(o.size);
+      b["rotation_z_deg"] = o.rotation_z_deg;
+      b["reflectance"] = {{"top", o.reflectance.top}, {"bottom", o.reflectance.bottom}, {"sides", o.reflectance.sides}};
+      boxes.push_back(std::move(b));
+    }
   }
   ordered& sensors = j["sensors"] = ordered::array();
   for (const Sensor& sensor : s.sensors) {

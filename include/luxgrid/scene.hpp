@@ -7,16 +7,19 @@
 #include <luxgrid/photometry.hpp>
 
 #include <array>
+#include <cstddef>
 #include <map>
 #include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace luxgrid {
 
 using Vec3 = std::array<double, 3>;
+using Vec2 = std::array<double, 2>;
 using Mat3 = std::array<std::array<double, 3>, 3>;  ///< row-major
 
 /// The rotation of a luminaire's photometric frame (contract, "rotation_deg"): extrinsic X,
@@ -51,11 +54,38 @@ inline constexpr double k_min_luminaire_face_distance_m = 0.0005;
 enum class IndirectMode { basic, radiosity };
 std::string_view indirect_mode_name(IndirectMode m);  // "basic" / "radiosity"
 
-/// The box [0, length] x [0, width] x [0, height]: origin at a floor corner, z up.
+/// The room: either the box [0, length] x [0, width] x [0, height] (origin at a floor corner,
+/// z up), or, when `outline` is not empty, the prism over that simple polygon from z = 0 to
+/// `height` (contract, "Rooms of any shape, and obstacles"; length and width are then unused).
 struct Room {
+  Room() = default;
+  /// The box room.
+  Room(double length_m, double width_m, double height_m) : length(length_m), width(width_m), height(height_m) {}
+  /// A room over an outline.
+  Room(std::vector<Vec2> outline_xy, double height_m) : height(height_m), outline(std::move(outline_xy)) {}
+
   double length = 0.0;  ///< along x (m)
   double width = 0.0;   ///< along y (m)
   double height = 0.0;  ///< along z (m)
+  /// The outline's vertices in the xy plane, as given (either orientation); empty for the box.
+  std::vector<Vec2> outline;
+  bool has_outline() const { return !outline.empty(); }
+};
+
+/// Reflectances of an obstacle's faces, each in [0, 1).
+struct ObstacleReflectance {
+  double top = 0.0;
+  double bottom = 0.0;
+  double sides = 0.0;
+};
+
+/// A box inside the room (a desk, a cabinet, a column, a baffle).
+struct Obstacle {
+  std::string name;                   ///< unique, usable in a file name: faces are "<name>.top" ...
+  Vec3 position{0.0, 0.0, 0.0};       ///< centre of the box's base (m)
+  Vec3 size{0.0, 0.0, 0.0};           ///< extent along the box's own x, y, z, each >= 0.01 m
+  double rotation_z_deg = 0.0;        ///< about the vertical axis through position, counter-clockwise
+  ObstacleReflectance reflectance;
 };
 
 /// Reflectances of the room's surfaces, each in [0, 1).
@@ -101,6 +131,10 @@ struct Scene {
   double patch_size = 0.25;
   std::vector<LuminaireSpec> luminaires;
   std::vector<Sensor> sensors;
+  std::vector<Obstacle> obstacles;
+
+  /// The empty rectangular room of the CIE Basic Method: no outline and no obstacles.
+  bool is_empty_box() const { return !room.has_outline() && obstacles.empty(); }
 
   /// luminaire_plane_height, or the mean luminaire z when it is not given.
   double effective_luminaire_plane_height() const;
@@ -112,6 +146,13 @@ inline constexpr long long k_max_texels = 1LL << 24;
 /// Texel count the scene asks for (six faces plus the working plane), computed without
 /// allocating; saturates instead of overflowing.
 long long requested_texel_count(const Room& room, double texel_size);
+
+/// Limits of the contract on geometry.
+inline constexpr std::size_t k_max_outline_vertices = 64;
+inline constexpr std::size_t k_max_obstacles = 4096;
+/// Obstacles, room faces and other obstacles within this distance (m) touch; they overlap only
+/// beyond it (contract).
+inline constexpr double k_touch_tolerance_m = 0.001;
 
 /// Loads and validates a scene file, including its photometry files (resolved relative to the
 /// scene file). Throws InputError naming the file and the JSON pointer.

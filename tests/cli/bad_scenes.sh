@@ -171,5 +171,32 @@ expect_refused invalid_json "invalid_json.json:3: invalid JSON: "
 printf '{"room": {"length": 6.0, "width": 4.0, "height": 3.0},\n "reflectance": {"ceiling": 0.8, "walls": 0.5, "workplane": 0.2},\n "luminaires": []}\n' > no_luminaires.json
 expect_refused no_luminaires "no_luminaires.json: /luminaires: "
 
+# Rooms of any shape and obstacles (contract: "Rooms of any shape, and obstacles").
+L='"room": {"outline": [[0, 0], [8, 0], [8, 4], [4, 4], [4, 7], [0, 7]], "height": 3.0},'
+reset; ROOM='"room": {"outline": [[0, 0], [8, 0], [0, 7], [8, 7]], "height": 3.0},'; scene outline_bow_tie.json
+expect_refused outline_bow_tie "outline_bow_tie.json: /room/outline: " "not a simple polygon"
+reset; ROOM='"room": {"outline": [[0, 0], [8, 0], [8, 0.004], [8, 7], [0, 7]], "height": 3.0},'; scene outline_short_edge.json
+expect_refused outline_short_edge "outline_short_edge.json: /room/outline/1: " "at least 0.01 m"
+reset; ROOM="$L"; LUM1='{"photometry": "lum/iso.ies", "position": [6.0, 6.0, 2.6]}'; scene luminaire_in_notch.json
+expect_refused luminaire_in_notch "luminaire_in_notch.json: /luminaires/1/position: " "outside the room's outline"
+reset; ROOM="$L"' "obstacles": [{"name": "d", "position": [6, 6, 0], "size": [1, 1, 0.7], "reflectance": 0.3}],'; scene obstacle_outside.json
+expect_refused obstacle_outside "obstacle_outside.json: /obstacles/0/position: " "not inside the room"
+reset; ROOM="$L"' "obstacles": [{"name": "a", "position": [2, 2, 0], "size": [1, 1, 0.7], "reflectance": 0.3}, {"name": "b", "position": [2.5, 2, 0], "size": [1, 1, 0.7], "reflectance": 0.3}],'; scene obstacles_overlap.json
+expect_refused obstacles_overlap "obstacles_overlap.json: /obstacles/1: " "overlaps \"a\""
+reset; ROOM="$ROOM"' "obstacles": [{"name": "d", "position": [1.5, 1.0, 2.2], "size": [1, 1, 0.7], "reflectance": 0.3}],'; scene luminaire_in_obstacle.json
+expect_refused luminaire_in_obstacle "luminaire_in_obstacle.json: /luminaires/0/position: " "inside obstacle \"d\""
+reset; ROOM="$ROOM"' "obstacles": [{"name": "d", "position": [3, 2, 0], "size": [1, 1, 0.7], "reflectance": 0.3}], "indirect": "basic",'; scene basic_with_obstacle.json
+expect_refused basic_with_obstacle "basic_with_obstacle.json: /indirect: " "empty rectangular room"
+# --indirect basic on the command line is refused the same way, naming /indirect.
+reset; ROOM="$L"; scene l_room.json
+n=$((n + 1))
+"${run_timeout[@]}" "$luxgrid" compute l_room.json --indirect basic -o "$work/out_$n" > l_room.stdout 2> l_room.stderr
+rc=$?
+if [ "$rc" -eq 2 ] && [ "$(awk 'END { print NR }' l_room.stderr)" -eq 1 ] && grep -q '^luxgrid: error: .*/indirect: --indirect basic' l_room.stderr && [ ! -e "out_$n" ]; then
+  echo "ok   $n l_room --indirect basic: $(head -n 1 l_room.stderr)"
+else
+  failures=$((failures + 1)); echo "FAIL $n l_room --indirect basic (exit $rc):"; sed 's/^/         | /' l_room.stderr
+fi
+
 echo "$n cases, $failures failed"
 [ "$failures" -eq 0 ]
