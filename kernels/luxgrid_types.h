@@ -196,4 +196,31 @@ typedef struct {
   lg_int pad2;
 } lg_rad_point;
 
+/* Occlusion (kernels/occlusion.h, host/scene/occluders.hpp): the obstacle boxes and, in a room
+ * whose outline is not convex, its walls, binned on a uniform grid over the floor plan. */
+typedef struct {
+  lg_float4 centre; /* xyz: centre of the box; w: cos of its rotation about z */
+  lg_float4 halves;  /* xyz: half sizes along its own axes; w: sin of its rotation */
+} lg_box;
+
+/* One wall of a non-convex outline: the segment from (x0, y0) to (x1, y1) in the floor plan. */
+typedef struct {
+  lg_float4 ends; /* x0, y0, x1, y1 */
+} lg_wall;
+
+/* The grid: cell (ix, iy) lists items cell_items[cell_start[c] .. cell_start[c + 1]) with
+ * c = iy * nx + ix; an item k >= 0 is box k, an item k < 0 is wall -1 - k. */
+typedef struct {
+  lg_float4 origin; /* x, y of the grid's corner; z: cell size (m); w: its reciprocal */
+  lg_int nx;
+  lg_int ny;
+  lg_int boxes;
+  lg_int walls;
+} lg_occlusion;
+
+/* A segment is blocked only where it runs at least this far (m) inside a box, or crosses a wall
+ * further than this from its ends: a point on a face sees out of it, and grazing contact with an
+ * edge (a set of measure zero) does not cast a shadow. */
+#define LG_OCCLUSION_EPS 1.0e-4f
+
 #endif

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "support/obstacle_box.hpp"
+
 namespace luxgrid {
 namespace {
 
@@ -52,15 +54,7 @@ void expect_vec(const Vec3& got, const Vec3& want, const char* what) {
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(got[static_cast<std::size_t>(k)], want[static_cast<std::size_t>(k)], 1e-12) << what << " [" << k << "]";
 }
 
-Obstacle box(const std::string& name, Vec3 position, Vec3 size, double rotation = 0.0) {
-  Obstacle o;
-  o.name = name;
-  o.position = position;
-  o.size = size;
-  o.rotation_z_deg = rotation;
-  o.reflectance = {0.5, 0.5, 0.5};
-  return o;
-}
+using test::box;
 
 // ---- Outlines --------------------------------------------------------------------------------
 

@@ -29,6 +29,11 @@ static_assert(sizeof(lg_rad_patch) == 48 && offsetof(lg_rad_patch, hi) == 16 && 
 static_assert(sizeof(lg_rad_point) == 48 && offsetof(lg_rad_point, normal) == 16 && offsetof(lg_rad_point, axis) == 32,
               "lg_rad_point layout changed");
 
+static_assert(sizeof(lg_box) == 32 && offsetof(lg_box, halves) == 16, "lg_box layout changed");
+static_assert(sizeof(lg_wall) == 16, "lg_wall layout changed");
+static_assert(sizeof(lg_occlusion) == 32 && offsetof(lg_occlusion, nx) == 16 && offsetof(lg_occlusion, walls) == 28,
+              "lg_occlusion layout changed");
+
 static_assert(LG_FACE_FLOOR == static_cast<int>(Face::floor) && LG_FACE_CEILING == static_cast<int>(Face::ceiling) &&
                   LG_FACE_WALL_X0 == static_cast<int>(Face::wall_x0) && LG_FACE_WALL_X1 == static_cast<int>(Face::wall_x1) &&
                   LG_FACE_WALL_Y0 == static_cast<int>(Face::wall_y0) && LG_FACE_WALL_Y1 == static_cast<int>(Face::wall_y1) &&

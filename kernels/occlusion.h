@@ -1,0 +1,79 @@
+/* Occlusion on the device (host/scene/occluders.hpp is the same test in double on the host):
+ * a segment is blocked where it runs LG_OCCLUSION_EPS or more inside an obstacle box, or
+ * crosses a wall of a non-convex outline further than that from its ends. The items come from a
+ * uniform grid over the floor plan, walked cell by cell along the segment's projection
+ * (Amanatides and Woo), so a segment tests only the boxes and walls near it. */
+#ifndef LUXGRID_OCCLUSION_H
+#define LUXGRID_OCCLUSION_H
+
+inline bool lg_item_blocks(int k, float3 a, float3 d, float len, __global const lg_box* boxes,
+                           __global const lg_wall* walls) {
+  if (k >= 0) {
+    const lg_box o = boxes[k];
+    const float c = o.centre.w, s = o.halves.w;
+    const float rx = a.x - o.centre.x, ry = a.y - o.centre.y;
+    const float p[3] = {c * rx + s * ry, -s * rx + c * ry, a.z - o.centre.z};
+    const float q[3] = {c * d.x + s * d.y, -s * d.x + c * d.y, d.z};
+    const float h[3] = {o.halves.x, o.halves.y, o.halves.z};
+    float t0 = 0.0f, t1 = 1.0f;
+    for (int i = 0; i < 3; ++i) {
+      if (fabs(q[i]) < 1e-30f) {
+        if (fabs(p[i]) >= h[i]) return false;
+        continue;
+      }
+      const float inv = 1.0f / q[i];
+      const float ta = (-h[i] - p[i]) * inv, tb = (h[i] - p[i]) * inv;
+      t0 = fmax(t0, fmin(ta, tb));
+      t1 = fmin(t1, fmax(ta, tb));
+      if (t0 >= t1) return false;
+    }
+    return (t1 - t0) * len > LG_OCCLUSION_EPS;
+  }
+  const float4 w = walls[-1 - k].ends;
+  const float ex = w.z - w.x, ey = w.w - w.y;
+  const float denom = d.x * ey - d.y * ex;
+  const float lxy = hypot(d.x, d.y);
+  if (!(fabs(denom) > 1e-7f * lxy * hypot(ex, ey))) return false;
+  const float px = w.x - a.x, py = w.y - a.y;
+  const float t = (px * ey - py * ex) / denom;
+  const float sw = (px * d.y - py * d.x) / denom;
+  return sw >= 0.0f && sw <= 1.0f && t * lxy > LG_OCCLUSION_EPS && (1.0f - t) * lxy > LG_OCCLUSION_EPS;
+}
+
+/* Whether the segment from a to b is blocked. */
+inline bool lg_segment_blocked(float3 a, float3 b, const lg_occlusion g, __global const lg_box* boxes,
+                               __global const lg_wall* walls, __global const int* cell_start,
+                               __global const int* cell_items) {
+  if (g.boxes + g.walls == 0) return false;
+  const float3 d = b - a;
+  const float len = length(d);
+  const float cell = g.origin.z, inv = g.origin.w;
+  int ix = clamp((int)floor((a.x - g.origin.x) * inv), 0, g.nx - 1);
+  int iy = clamp((int)floor((a.y - g.origin.y) * inv), 0, g.ny - 1);
+  const int ex = clamp((int)floor((b.x - g.origin.x) * inv), 0, g.nx - 1);
+  const int ey = clamp((int)floor((b.y - g.origin.y) * inv), 0, g.ny - 1);
+  const int sx = d.x > 0.0f ? 1 : -1, sy = d.y > 0.0f ? 1 : -1;
+  const float dtx = d.x != 0.0f ? cell / fabs(d.x) : INFINITY;
+  const float dty = d.y != 0.0f ? cell / fabs(d.y) : INFINITY;
+  float tx = d.x != 0.0f ? (g.origin.x + (float)(ix + (sx > 0 ? 1 : 0)) * cell - a.x) / d.x : INFINITY;
+  float ty = d.y != 0.0f ? (g.origin.y + (float)(iy + (sy > 0 ? 1 : 0)) * cell - a.y) / d.y : INFINITY;
+  for (int steps = 0; steps <= g.nx + g.ny + 2; ++steps) {
+    const int c = iy * g.nx + ix;
+    for (int i = cell_start[c]; i < cell_start[c + 1]; ++i)
+      if (lg_item_blocks(cell_items[i], a, d, len, boxes, walls)) return true;
+    if (ix == ex && iy == ey) break;
+    if (tx < ty) {
+      if (tx > 1.0f) break;
+      ix += sx;
+      tx += dtx;
+    } else {
+      if (ty > 1.0f) break;
+      iy += sy;
+      ty += dty;
+    }
+    if (ix < 0 || ix >= g.nx || iy < 0 || iy >= g.ny) break;
+  }
+  return false;
+}
+
+#endif
