@@ -35,7 +35,9 @@ void register_bench_command(CLI::App& app, BenchOptions& opt) {
   b->add_option("--warmup", opt.warmup, "Untimed updates first (default 5)")->check(CLI::Range(0, 1000));
   b->add_flag("--json", opt.json, "Print one JSON object");
   b->add_option("--device", opt.device, "OpenCL device: index, cpu, gpu or part of the name");
-  b->add_option("--indirect", opt.indirect, "Override the scene's indirect mode")->check(CLI::IsMember({"basic", "radiosity"}));
+  auto* indirect =
+      b->add_option("--indirect", opt.indirect, "Override the scene's indirect mode")->check(CLI::IsMember({"basic", "radiosity"}));
+  b->add_flag("--direct-only", opt.direct_only, "Direct light only (no interreflections)")->excludes(indirect);
   b->add_option("--baseline", opt.baseline, "Also time the single-threaded scalar C++ loop")->check(CLI::IsMember({"scalar"}));
 }
 
@@ -44,6 +46,7 @@ int run_bench_command(const BenchOptions& opt) {
   options.device = opt.device;
   if (opt.indirect == "basic") options.indirect = IndirectMode::basic;
   if (opt.indirect == "radiosity") options.indirect = IndirectMode::radiosity;
+  options.direct_only = opt.direct_only;
   const auto t_engine = std::chrono::steady_clock::now();
   Engine engine(load_scene(opt.scene), options);
   const double setup_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_engine).count();

@@ -13,6 +13,7 @@ struct BenchOptions {
   bool json = false;
   std::string device;
   std::string indirect;
+  bool direct_only = false;
   std::string baseline;
 };
 

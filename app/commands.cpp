@@ -84,6 +84,16 @@ void print_table(const Results& r, const std::string& outdir, const KernelBuildI
               w.mean_lux, w.min_lux, w.max_lux, w.uniformity_u0, w.diversity_ud, w.nu, w.nv);
   std::printf("  luminaires: %d, %.1f lm; utilance %.3f; maintenance factor %.2f\n", r.luminaire_count, r.luminaire_lumens,
               r.utilance, r.maintenance_factor);
+  // Each obstacle's task light: the mean on its top face (a desk's), or its faces' count.
+  for (const auto& [name, faces] : r.obstacles) {
+    const FaceResult* top = r.find_face(name + ".top");
+    if (top) {
+      std::printf("  obstacle %-16s top: mean %.1f lx, min %.1f lx, max %.1f lx (%.2f m2)\n", name.c_str(), top->mean_lux,
+                  top->min_lux, top->max_lux, top->area_m2);
+    } else {
+      std::printf("  obstacle %-16s no top face (it reaches the ceiling or another box); %zu faces\n", name.c_str(), faces.size());
+    }
+  }
   // What the readers found odd in the photometric files, once per file.
   std::vector<std::string> reported;
   for (const LuminaireItem& l : r.luminaire_items) {

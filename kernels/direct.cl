@@ -544,12 +544,174 @@ LG_INLINE float lg_adaptive_illuminance(LG_LUM_SPACE const lg_luminaire* lum, lg
   return sum / (du * dv);
 }
 
+#ifdef LG_OCCLUSION
+/* Occlusion and partial cells (docs/geometry.md, "Occlusion in the direct stage"). */
+#define LG_OCC_TESTS occ, boxes, walls, cell_start, cell_items, outline, outline_count
+#define LG_OCC_TEST_PARAMS                                                                                          \
+  const lg_occlusion occ, __global const lg_box *boxes, __global const lg_wall *walls, __global const int *cell_start, \
+      __global const int *cell_items, __global const float2 *outline, const int outline_count
+#define LG_LIT_DEPTH 4     /* halvings of a cell cut by a shadow edge or by its face's outline */
+#define LG_LIT_MIN_DEPTH 2 /* every such cell is cut at least into 4 x 4 parts */
+#define LG_LIT_STACK 24
+
+/* Whether p belongs to the face: inside the outline for the floor, ceiling and working plane of
+ * an outline room (flag 1 in normal.w), outside every box the working plane crosses (flag 2). */
+LG_INLINE bool lg_on_face(const lg_face F, float3 p, LG_OCC_TEST_PARAMS) {
+  const int flags = (int)F.normal.w;
+  if ((flags & 1) && !lg_in_polygon(p.x, p.y, outline, outline_count)) return false;
+  if ((flags & 2) && lg_in_a_box(p, occ, boxes, cell_start, cell_items)) return false;
+  return true;
+}
+
+/* Five points of the part a x b at `corner` (its centre and its four corners): how many lie on
+ * the face and see the source (x), and how many lie on the face (y). A straight edge (of a
+ * shadow, or of the outline) that cuts the part separates at least one corner from the others,
+ * so a part whose points all agree holds no such edge; only a vertex of the shadow or of the
+ * outline can hide inside one, and only at the few cells that hold such a vertex. */
+LG_INLINE int2 lg_classify(const lg_face F, float3 corner, float a, float b, float3 source, bool region,
+                           LG_OCC_TEST_PARAMS) {
+  const float fu[5] = {0.5f, 0.0f, 1.0f, 1.0f, 0.0f};
+  const float fv[5] = {0.5f, 0.0f, 0.0f, 1.0f, 1.0f};
+  int lit = 0, on = 0;
+  for (int j = 0; j < 5; ++j) {
+    const float3 p = corner + (fu[j] * a) * F.u_axis.xyz + (fv[j] * b) * F.v_axis.xyz;
+    if (region && !lg_on_face(F, p, LG_OCC_TESTS)) continue;
+    ++on;
+    if (!lg_segment_blocked(p, source, occ, boxes, walls, cell_start, cell_items)) ++lit;
+  }
+  return (int2)(lit, on);
+}
+
+/* Whether the point at (fu, fv) of the part a x b at `corner` lies on the face (and, with
+ * `need_light`, also sees the source). */
+LG_INLINE bool lg_point_status(const lg_face F, float3 corner, float a, float b, float fu, float fv, float3 source,
+                               bool region, bool need_light, LG_OCC_TEST_PARAMS) {
+  const float3 p = corner + (fu * a) * F.u_axis.xyz + (fv * b) * F.v_axis.xyz;
+  if (region && !lg_on_face(F, p, LG_OCC_TESTS)) return false;
+  return !need_light || !lg_segment_blocked(p, source, occ, boxes, walls, cell_start, cell_items);
+}
+
+/* The area of the part a x b at `corner` where the status holds (on the face, and with
+ * `need_light` lit), from its corners' status and, on each side whose ends differ, the point
+ * where the status changes, found by LG_LIT_BISECT halvings: exact for a straight edge (of a
+ * shadow or of the outline) across the part, up to a / 2^LG_LIT_BISECT. */
+#define LG_LIT_BISECT 10
+LG_INLINE float lg_status_area(const lg_face F, float3 corner, float a, float b, float3 source, bool region,
+                               bool need_light, LG_OCC_TEST_PARAMS) {
+  const float cu[4] = {0.0f, 1.0f, 1.0f, 0.0f};
+  const float cv[4] = {0.0f, 0.0f, 1.0f, 1.0f};
+  bool on[4];
+  for (int k = 0; k < 4; ++k) on[k] = lg_point_status(F, corner, a, b, cu[k], cv[k], source, region, need_light, LG_OCC_TESTS);
+  float2 poly[8];
+  int n = 0;
+  for (int k = 0; k < 4; ++k) {
+    const int j = (k + 1) & 3;
+    if (on[k]) poly[n++] = (float2)(cu[k] * a, cv[k] * b);
+    if (on[k] != on[j]) {
+      float lo = 0.0f, hi = 1.0f; /* status of k at lo, of j at hi */
+      for (int it = 0; it < LG_LIT_BISECT; ++it) {
+        const float mid = 0.5f * (lo + hi);
+        const bool m = lg_point_status(F, corner, a, b, cu[k] + mid * (cu[j] - cu[k]), cv[k] + mid * (cv[j] - cv[k]), source,
+                                       region, need_light, LG_OCC_TESTS);
+        if (m == on[k]) lo = mid;
+        else hi = mid;
+      }
+      const float t = 0.5f * (lo + hi);
+      poly[n++] = (float2)((cu[k] + t * (cu[j] - cu[k])) * a, (cv[k] + t * (cv[j] - cv[k])) * b);
+    }
+  }
+  float area = 0.0f;
+  for (int k = 0; k < n; ++k) {
+    const float2 p = poly[k], q = poly[(k + 1) % n];
+    area += p.x * q.y - q.x * p.y;
+  }
+  return 0.5f * fabs(area);
+}
+
+/* One source's illuminance integrated over the lit part of the cell that lies on the face (lux
+ * times m^2, without the candela scale), and in `on_area` the area of the cell's part on the
+ * face as the same subdivision sees it. The cell is halved into quarters where the five points
+ * of a part (centre and corners) disagree, at least LG_LIT_MIN_DEPTH and at most LG_LIT_DEPTH
+ * times. A part whose points all agree is wholly lit (its adaptive mean to `tol`, times its
+ * area), or wholly dark or off the face; a part still mixed at the deepest level takes its
+ * adaptive mean times the area of its lit part (lg_status_area). */
+LG_INLINE float lg_lit_part_integral(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, LG_LID_TABLE_PARAM,
+                                     __global const float* angles, __global const int* luts, const lg_face F,
+                                     float3 corner, bool region, float tol, float* on_area, LG_OCC_TEST_PARAMS) {
+  const float3 u = F.u_axis.xyz, v = F.v_axis.xyz, n = F.normal.xyz;
+  float4 stack[LG_LIT_STACK];
+  int depth[LG_LIT_STACK];
+  stack[0] = (float4)(0.0f, 0.0f, F.du, F.dv);
+  depth[0] = 0;
+  int top = 1;
+  float sum = 0.0f, on_sum = 0.0f;
+  while (top > 0) {
+    --top;
+    const float4 p = stack[top];
+    const int level = depth[top];
+    const float3 pc = corner + p.x * u + p.y * v;
+    const int2 c = lg_classify(F, pc, p.z, p.w, lum->position.xyz, region, LG_OCC_TESTS);
+    const bool uniform = c.x == 5 || (c.x == 0 && (c.y == 0 || c.y == 5));
+    if (uniform && level >= LG_LIT_MIN_DEPTH) {
+      if (c.y == 5) on_sum += p.z * p.w;
+      if (c.x == 5) sum += lg_adaptive_illuminance(lum, L, LG_LID_TABLE_ARGS, angles, luts, pc, u, v, n, p.z, p.w, tol) * (p.z * p.w);
+      continue;
+    }
+    if (level >= LG_LIT_DEPTH) {
+      on_sum += c.y == 5 ? p.z * p.w
+                         : (c.y == 0 && !region ? 0.0f
+                                                : lg_status_area(F, pc, p.z, p.w, lum->position.xyz, region, false, LG_OCC_TESTS));
+      if (c.x > 0 || c.y > 0) {
+        const float lit = lg_status_area(F, pc, p.z, p.w, lum->position.xyz, region, true, LG_OCC_TESTS);
+        if (lit > 0.0f)
+          sum += lg_adaptive_illuminance(lum, L, LG_LID_TABLE_ARGS, angles, luts, pc, u, v, n, p.z, p.w, tol) * lit;
+      }
+      continue;
+    }
+    const float w = 0.5f * p.z, h = 0.5f * p.w;
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 2; ++i) {
+        stack[top] = (float4)(p.x + (float)i * w, p.y + (float)j * h, w, h);
+        depth[top] = level + 1;
+        ++top;
+      }
+  }
+  *on_area = on_sum;
+  return sum;
+}
+
+/* A whole cell as one source sees it: 1 lit, 0 dark, 2 cut by a shadow edge. */
+LG_INLINE int lg_cell_visibility(const lg_face F, float3 corner, float3 source, LG_OCC_TEST_PARAMS) {
+  if (occ.boxes + occ.walls == 0) return 1;
+  const int lit = lg_classify(F, corner, F.du, F.dv, source, false, LG_OCC_TESTS).x;
+  return lit == 5 ? 1 : (lit == 0 ? 0 : 2);
+}
+
+/* A cell of the face's bounding grid: absent (its area 0), partial (less than its rectangle), or whole. */
+LG_INLINE bool lg_is_partial(const lg_face F, float area) { return area < 0.99999f * F.du * F.dv; }
+#endif
+
+#ifdef LG_OCCLUSION
+/* Face of a slot index: a binary search over the faces' first slots (a scene of any shape has
+ * as many faces as its walls and obstacles give it). */
+LG_INLINE int lg_face_of_n(LG_FACE_SPACE const lg_face* faces, int face_total, int slot) {
+  int lo = 0, hi = face_total - 1;
+  while (lo < hi) {
+    const int mid = (lo + hi + 1) / 2;
+    if (slot >= faces[mid].first_texel) lo = mid;
+    else hi = mid - 1;
+  }
+  return lo;
+}
+#define lg_face_of(faces, slot) lg_face_of_n(faces, face_total, slot)
+#else
 /* Face of a slot index, without a data-dependent loop. */
-LG_INLINE int lg_face_of(__constant const lg_face* faces, int slot) {
+LG_INLINE int lg_face_of(LG_FACE_SPACE const lg_face* faces, int slot) {
   int f = 0;
   for (int k = 1; k < LG_FACE_COUNT; ++k) f += slot >= faces[k].first_texel ? 1 : 0;
   return f;
 }
+#endif
 
 LG_INLINE float3 lg_cell_corner(lg_face F, int slot) {
   const int local_index = slot - F.first_texel;
@@ -561,10 +723,10 @@ LG_INLINE float3 lg_cell_corner(lg_face F, int slot) {
 /* One work item per slot: the centre formula for every luminaire (GPUs). A luminaire whose near
  * field holds the cell adds nothing here (its far value is meaningless that close) and marks
  * the texel for lg_direct_refine with an infinite bound. */
-__kernel void lg_direct_far(__constant const lg_face* faces, LG_LUM_SPACE const lg_luminaire* lums,
+__kernel void lg_direct_far(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE const lg_luminaire* lums,
                             const int luminaire_count, __constant const lg_lid* lids, LG_LID_TABLE_PARAM,
                             __global const float* angles, __global const int* luts, const int slot_count,
-                            __global float* direct_lux, __global float* bound_lux) {
+                            __global float* direct_lux, __global float* bound_lux LG_OCC_PARAMS) {
   const int t = (int)get_global_id(0);
   if (t >= slot_count) return;
   const lg_face F = faces[lg_face_of(faces, t)];
@@ -578,6 +740,16 @@ __kernel void lg_direct_far(__constant const lg_face* faces, LG_LUM_SPACE const 
   const float s = fmax(F.du, F.dv);
   const float reach = 0.5f * (F.du + F.dv);
   float e = 0.0f, err = 0.0f;
+#ifdef LG_OCCLUSION
+  /* Absent cells hold 0; partial cells and cells cut by a shadow go to lg_direct_refine. */
+  const float area = cell_area[t];
+  if (!(area > 0.0f) || lg_is_partial(F, area)) {
+    direct_lux[t] = 0.0f;
+    bound_lux[t] = area > 0.0f ? INFINITY : 0.0f;
+    return;
+  }
+  const float3 corner = lg_cell_corner(F, t);
+#endif
   for (int b = 0; b < luminaire_count; b += lums[b].block) {
     if (!lg_in_band(&lums[b], centre)) continue;
     for (int k = b; k < b + lums[b].block; ++k) {
@@ -587,6 +759,16 @@ __kernel void lg_direct_far(__constant const lg_face* faces, LG_LUM_SPACE const 
       bool modelled;
       const float value = lg_far_illuminance(&lums[k], lids[lums[k].lid], LG_LID_TABLE_ARGS, angles, luts, centre, u, v,
                                              F.normal.xyz, F.du, F.dv, false, &screen, &split, &modelled);
+#ifdef LG_OCCLUSION
+      {
+        const int seen = lg_cell_visibility(F, corner, lums[k].position.xyz, LG_OCC_TESTS);
+        if (seen == 0) continue;
+        if (seen == 2) {
+          err = INFINITY;
+          continue;
+        }
+      }
+#endif
       const float3 d = centre - lums[k].position.xyz;
       const bool near = lg_is_near_of(&lums[k], s, dot(d, d));
       e += near ? 0.0f : lums[k].position.w * value;
@@ -699,16 +881,24 @@ LG_INLINE void lg_angle_derivatives8(float8 lx, float8 ly, float8 lz, float8 inv
 /* Eight slots per work item with explicit float8 arithmetic (CPU devices: one AVX lane per
  * texel; PoCL does not vectorise the scalar kernel across work items because of its luminaire
  * loop). Same operations as lg_direct_far, lane by lane. */
-__kernel void lg_direct_far8(__constant const lg_face* faces, LG_LUM_SPACE const lg_luminaire* lums,
+__kernel void lg_direct_far8(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE const lg_luminaire* lums,
                              const int luminaire_count, __constant const lg_lid* lids, LG_LID_TABLE_PARAM,
                              __global const float* angles, __global const int* luts, const int slot_count,
-                             __global float* direct_lux, __global float* bound_lux) {
+                             __global float* direct_lux, __global float* bound_lux LG_OCC_PARAMS) {
   const int slot0 = (int)get_global_id(0) * 8;
   if (slot0 >= slot_count) return;
   const lg_face F = faces[lg_face_of(faces, slot0)];
   const int8 lane = (int8)(0, 1, 2, 3, 4, 5, 6, 7);
   const int8 local_index = (int8)(slot0 - F.first_texel) + lane;
+#ifdef LG_OCCLUSION
+  /* Absent lanes hold 0; partial lanes and lanes cut by a shadow go to lg_direct_refine. */
+  const float8 area = vload8(0, cell_area + slot0);
+  const int8 partial = (area > 0.0f) & (area < 0.99999f * F.du * F.dv);
+  const int8 valid = (local_index < (int8)(F.nu * F.nv)) & (area > 0.0f) & ~partial;
+  const bool occluded = occ.boxes + occ.walls > 0;
+#else
   const int8 valid = local_index < (int8)(F.nu * F.nv);
+#endif
   const int8 iv = local_index / (int8)(F.nu);
   const int8 iu = local_index - iv * (int8)(F.nu);
   const float8 su = (convert_float8(iu) + 0.5f) * F.du;
@@ -876,6 +1066,26 @@ __kernel void lg_direct_far8(__constant const lg_face* faces, LG_LUM_SPACE const
         value *= share;
         bound = select(bound * share, (float8)(0.0f), share <= 0.0f);
       }
+#ifdef LG_OCCLUSION
+      if (occluded) {
+        float vals[8], px[8], py[8], pz[8], seen[8];
+        int ok[8];
+        vstore8(value, 0, vals);
+        vstore8(cx, 0, px);
+        vstore8(cy, 0, py);
+        vstore8(cz, 0, pz);
+        vstore8(valid & in_band, 0, ok);
+        for (int j = 0; j < 8; ++j) {
+          seen[j] = 1.0f;
+          if (!ok[j] || vals[j] == 0.0f) continue;
+          const float3 corner = (float3)(px[j], py[j], pz[j]) - (0.5f * F.du) * F.u_axis.xyz - (0.5f * F.dv) * F.v_axis.xyz;
+          seen[j] = (float)lg_cell_visibility(F, corner, lum->position.xyz, LG_OCC_TESTS);
+        }
+        const float8 sv = vload8(0, seen);
+        value = select(value, (float8)(0.0f), sv != 1.0f);
+        bound = select(select(bound, (float8)(0.0f), sv == 0.0f), (float8)(INFINITY), sv == 2.0f);
+      }
+#endif
       const int8 near = r2 <= near_r2;
       const int8 skip = ~in_band | (dx * lum->facing.x + dy * lum->facing.y + dz * lum->facing.z < -reach);
       e += select(select(lum->position.w * value, (float8)(0.0f), near), (float8)(0.0f), skip);
@@ -883,13 +1093,18 @@ __kernel void lg_direct_far8(__constant const lg_face* faces, LG_LUM_SPACE const
     }
   }
   vstore8(select((float8)(0.0f), e, valid), 0, direct_lux + slot0);
+#ifdef LG_OCCLUSION
+  vstore8(select(select((float8)(0.0f), err, valid), (float8)(INFINITY), partial), 0, bound_lux + slot0);
+#else
   vstore8(select((float8)(0.0f), err, valid), 0, bound_lux + slot0);
+#endif
 }
 
 /* The largest far-pass value of each face: one work item per face, in slot order. */
-__kernel void lg_face_max(__constant const lg_face* faces, __global const float* direct_lux, __global float* face_max) {
+__kernel void lg_face_max(LG_FACE_SPACE const lg_face* faces, __global const float* direct_lux,
+                          __global float* face_max LG_OCC_PARAMS) {
   const int f = (int)get_global_id(0);
-  if (f >= LG_FACE_COUNT) return;
+  if (f >= LG_FACE_TOTAL) return;
   const lg_face F = faces[f];
   float m = 0.0f;
   for (int i = 0; i < F.nu * F.nv; ++i) m = fmax(m, direct_lux[F.first_texel + i]);
@@ -905,9 +1120,9 @@ LG_INLINE float lg_texel_tolerance(float value, float face_max) {
 /* Lists the texels that lg_direct_refine recomputes: a luminaire's near field holds the cell
  * (bound infinite), or the curvature bound exceeds the texel's tolerance. The list order
  * depends on the atomics; the values do not (each listed texel is computed by one work item). */
-__kernel void lg_refine_select(__constant const lg_face* faces, __global const float* direct_lux,
+__kernel void lg_refine_select(LG_FACE_SPACE const lg_face* faces, __global const float* direct_lux,
                                __global const float* bound_lux, __global const float* face_max, const int slot_count,
-                               __global int* list, __global int* count) {
+                               __global int* list, __global int* count LG_OCC_PARAMS) {
   const int t = (int)get_global_id(0);
   if (t >= slot_count) return;
   const int f = lg_face_of(faces, t);
@@ -920,10 +1135,11 @@ __kernel void lg_refine_select(__constant const lg_face* faces, __global const f
  * is far below zero (-624 at 1 mm for a 5 cm cell), and (near - far) would lose the near value
  * to float cancellation. The texel's tolerance is shared among the luminaires in proportion to
  * the square root of their bounds (the split that needs the fewest sub-cells). */
-__kernel void lg_direct_refine(__constant const lg_face* faces, LG_LUM_SPACE const lg_luminaire* lums,
+__kernel void lg_direct_refine(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE const lg_luminaire* lums,
                                const int luminaire_count, __constant const lg_lid* lids, LG_LID_TABLE_PARAM,
                                __global const float* angles, __global const int* luts, __global const int* list,
-                               __global const int* count, __global const float* face_max, __global float* direct_lux) {
+                               __global const int* count, __global const float* face_max,
+                               __global float* direct_lux LG_OCC_PARAMS) {
   const int i = (int)get_global_id(0);
   if (i >= count[0]) return;
   const int t = list[i]; /* a slot index */
@@ -970,6 +1186,26 @@ __kernel void lg_direct_refine(__constant const lg_face* faces, LG_LUM_SPACE con
                                        &screen, &split, &modelled);
       }
       const float share = root_sum > 0.0f ? tol * sqrt(w * screen) / root_sum : 0.0f;
+#ifdef LG_OCCLUSION
+      {
+        const float area = cell_area[t];
+        const bool part = lg_is_partial(F, area);
+        const int seen = part ? 2 : lg_cell_visibility(F, corner, lums[k].position.xyz, LG_OCC_TESTS);
+        if (seen == 0) continue;
+        if (seen == 2) {
+          /* The mean over the cell's part on the face of the light that reaches it. */
+          const float part_tol = w > 0.0f ? fmax(share, LG_CURV_TOL * fabs(far_value) * w) / w : 0.0f;
+          float on_area;
+          const float lit = lg_lit_part_integral(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, F, corner, part, part_tol,
+                                                 &on_area, LG_OCC_TESTS);
+          /* A partial cell's part as the subdivision saw it: the mean of a smooth E over it
+           * differs from the mean over the exact part only to second order. */
+          const float norm = part ? (on_area > 0.0f ? on_area : area) : F.du * F.dv;
+          e += w * lit / norm;
+          continue;
+        }
+      }
+#endif
       const float3 d = centre - lums[k].position.xyz;
       /* Only where this luminaire's own bound exceeds its share, or its near field holds the cell. */
       const bool refine = lg_is_near_of(&lums[k], s, dot(d, d)) || w * screen > share;
@@ -989,8 +1225,9 @@ __kernel void lg_direct_refine(__constant const lg_face* faces, LG_LUM_SPACE con
  * local-memory tree over single texels, PLATFORM.md), then the work-group adds the items'
  * sums in local memory in index order. No atomics: bit-identical run to run. */
 #define LG_FLUX_CHUNK 64
-__kernel void lg_flux_partials(__constant const lg_face* faces, __global const float* direct_lux,
-                               const int slot_count, __global float* partial_flux, __local float* scratch) {
+__kernel void lg_flux_partials(LG_FACE_SPACE const lg_face* faces, __global const float* direct_lux,
+                               const int slot_count, __global float* partial_flux,
+                               __local float* scratch LG_OCC_PARAMS) {
   const int item = (int)get_global_id(0);
   const int lid = (int)get_local_id(0);
   const int lsize = (int)get_local_size(0);

@@ -6,6 +6,25 @@
 #ifndef LUXGRID_OCCLUSION_H
 #define LUXGRID_OCCLUSION_H
 
+/* The direct kernels' occlusion variant (-DLG_OCCLUSION, scenes with an outline or obstacles)
+ * takes these extra arguments after its own, so that the box room's kernels keep theirs. Faces
+ * live in global memory there (a scene may have thousands). */
+#ifdef LG_OCCLUSION
+#define LG_FACE_SPACE __global
+#define LG_OCC_PARAMS                                                                                                 \
+  , const int face_total, const lg_occlusion occ, __global const lg_box* boxes, __global const lg_wall* walls,        \
+      __global const int* cell_start, __global const int* cell_items, __global const float* cell_area,               \
+      __global const float2* outline, const int outline_count
+#define LG_OCC_ARGS occ, boxes, walls, cell_start, cell_items
+#define LG_FACE_TOTAL face_total
+#else
+#define LG_FACE_SPACE __constant
+#define LG_OCC_PARAMS
+#define LG_FACE_TOTAL LG_FACE_COUNT
+#endif
+
+#if defined(LG_OCCLUSION) || defined(LG_VISIBILITY)
+
 inline bool lg_item_blocks(int k, float3 a, float3 d, float len, __global const lg_box* boxes,
                            __global const lg_wall* walls) {
   if (k >= 0) {
@@ -76,4 +95,34 @@ inline bool lg_segment_blocked(float3 a, float3 b, const lg_occlusion g, __globa
   return false;
 }
 
+/* Whether p lies strictly inside one of the boxes (the grid cell under p lists them). */
+inline bool lg_in_a_box(float3 p, const lg_occlusion g, __global const lg_box* boxes, __global const int* cell_start,
+                        __global const int* cell_items) {
+  if (g.boxes == 0) return false;
+  const int ix = clamp((int)floor((p.x - g.origin.x) * g.origin.w), 0, g.nx - 1);
+  const int iy = clamp((int)floor((p.y - g.origin.y) * g.origin.w), 0, g.ny - 1);
+  const int c = iy * g.nx + ix;
+  for (int i = cell_start[c]; i < cell_start[c + 1]; ++i) {
+    const int k = cell_items[i];
+    if (k < 0) continue;
+    const lg_box o = boxes[k];
+    const float rx = p.x - o.centre.x, ry = p.y - o.centre.y;
+    if (fabs(o.centre.w * rx + o.halves.w * ry) < o.halves.x && fabs(-o.halves.w * rx + o.centre.w * ry) < o.halves.y &&
+        fabs(p.z - o.centre.z) < o.halves.z)
+      return true;
+  }
+  return false;
+}
+
+/* Even-odd test of (x, y) against a polygon of n vertices. */
+inline bool lg_in_polygon(float x, float y, __global const float2* poly, int n) {
+  bool inside = false;
+  for (int i = 0, j = n - 1; i < n; j = i++) {
+    const float2 a = poly[i], b = poly[j];
+    if ((a.y > y) != (b.y > y) && x < (b.x - a.x) * (y - a.y) / (b.y - a.y) + a.x) inside = !inside;
+  }
+  return inside;
+}
+
+#endif
 #endif

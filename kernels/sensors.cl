@@ -3,7 +3,8 @@
 __kernel void lg_sensors(LG_LUM_SPACE const lg_luminaire* lums, const int luminaire_count,
                          __constant const lg_lid* lids, LG_LID_TABLE_PARAM,
                          __global const float* angles, __global const int* luts,
-                         __global const lg_sensor* sensors, const int sensor_count, __global float* sensor_lux) {
+                         __global const lg_sensor* sensors, const int sensor_count,
+                         __global float* sensor_lux LG_OCC_PARAMS) {
   const int i = (int)get_global_id(0);
   if (i >= sensor_count) return;
   const float3 p = sensors[i].position.xyz;
@@ -18,6 +19,9 @@ __kernel void lg_sensors(LG_LUM_SPACE const lg_luminaire* lums, const int lumina
       const float inv_r = rsqrt(r2);
       const float cos_theta = dot(n, to_lum) * inv_r;
       if (cos_theta <= 0.0f) continue;
+#ifdef LG_OCCLUSION
+      if (lg_segment_blocked(p, lums[k].position.xyz, LG_OCC_ARGS)) continue;
+#endif
       const float3 ld = lg_to_local(&lums[k], p);
       const float I = lg_intensity(lids[lums[k].lid], LG_LID_TABLE_ARGS, angles, luts, ld) * lg_part_share(&lums[k], ld);
       e += lums[k].position.w * I * cos_theta * inv_r * inv_r;

@@ -118,7 +118,7 @@ NB_MODULE(_luxgrid, m) {
   m.def("load_scene", &luxgrid::load_scene, "path"_a, "Loads and validates a scene file and its photometry.");
 
   nb::class_<PyFace>(m, "Face", "One face's texels: float32 arrays of shape (nv, nu), v-major, NaN for absent cells.")
-      .def_prop_ro("name", [](const PyFace& f) { return std::string(luxgrid::face_name(f.face().grid.face)); })
+      .def_prop_ro("name", [](const PyFace& f) { return std::string(f.face().grid.name); })
       .def_prop_ro("direct", [](const PyFace& f) { return view(f.face().direct_lux.data(), f.nv(), f.nu(), f.r); }, nb::rv_policy::reference)
       .def_prop_ro("indirect", [](const PyFace& f) { return view(f.face().indirect_lux.data(), f.nv(), f.nu(), f.r); }, nb::rv_policy::reference)
       .def_prop_ro("lux",
@@ -138,13 +138,13 @@ NB_MODULE(_luxgrid, m) {
       .def("face",
            [](const PyResults& r, const std::string& name) {
              for (std::size_t i = 0; i < r.r->faces.size(); ++i)
-               if (luxgrid::face_name(r.r->faces[i].grid.face) == name) return PyFace{r.r, i};
+               if (r.r->faces[i].grid.name == name) return PyFace{r.r, i};
              throw luxgrid::InputError("no face named '" + name + "'");
            },
            "name"_a)
       .def_prop_ro("faces", [](const PyResults& r) {
         std::vector<std::string> names;
-        for (const auto& f : r.r->faces) names.emplace_back(luxgrid::face_name(f.grid.face));
+        for (const auto& f : r.r->faces) names.emplace_back(f.grid.name);
         return names;
       });
 

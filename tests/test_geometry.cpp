@@ -301,7 +301,7 @@ TEST(Geometry, TexelBudgetCountsEveryFace) {
   EXPECT_EQ(texel_count_of(scene_face_extents(s), 0.1), room + 128 + 8 * 48);
 }
 
-TEST(Geometry, EngineRefusesWhatItCannotComputeYet) {
+TEST(Geometry, EngineRefusesTheBasicMethodAndRadiosityForAnL) {
   Scene s = scene_over(k_l_ccw, 0.25);
   s.name = "l-room";
   s.reflectance.ceiling = 0.7;
@@ -326,10 +326,10 @@ TEST(Geometry, EngineRefusesWhatItCannotComputeYet) {
   }
   try {
     Engine e(s);
-    FAIL() << "an L-shaped room was computed as something else";
+    FAIL() << "an L-shaped room was computed in radiosity mode without its occlusion";
   } catch (const Error& e) {
     EXPECT_EQ(e.exit_code(), 1) << e.what();
-    EXPECT_NE(std::string(e.what()).find("not computed yet"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--direct-only"), std::string::npos) << e.what();
   }
 }
 

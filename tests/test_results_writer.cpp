@@ -78,6 +78,7 @@ luxgrid::Results synthetic_results(bool with_sensors) {
   r.maintenance_factor = 0.8;
   const auto grids = luxgrid::make_face_grids(luxgrid::Room{k_length, k_width, k_height}, k_workplane, k_texel);
   const auto defs = contract_faces();
+  r.faces.resize(7);
   for (std::size_t fi = 0; fi < 7; ++fi) {
     luxgrid::FaceResult& fr = r.faces[fi];
     fr.grid = grids[fi];

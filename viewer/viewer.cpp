@@ -10,6 +10,7 @@
 #include "viewer/viewer_state.hpp"
 #include "viewer/window.hpp"
 
+#include <luxgrid/error.hpp>
 #include <luxgrid/luxgrid.hpp>
 
 #include <epoxy/gl.h>
@@ -398,6 +399,11 @@ class Viewer {
 
 int run_viewer(const ViewerOptions& options) {
   Scene scene = load_scene(options.scene_path);  // a bad scene is reported before any window opens
+  // The viewer draws the box room's seven faces; rooms of any shape and obstacles come with
+  // the radiosity exchange that their default mode needs (docs/geometry.md, "Status").
+  if (!scene.is_empty_box())
+    throw RuntimeError(scene.name + ": the viewer does not draw rooms with an outline or obstacles yet; "
+                                    "`luxgrid compute --direct-only` computes them");
   Viewer viewer(options, std::move(scene));
   return viewer.run();
 }

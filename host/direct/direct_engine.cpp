@@ -1,6 +1,7 @@
 #include "host/direct/direct_engine.hpp"
 
 #include <luxgrid/error.hpp>
+#include <luxgrid/geometry.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -36,8 +37,9 @@ std::size_t round_up(std::size_t n, std::size_t m) { return (n + m - 1) / m * m;
 }  // namespace
 
 const std::vector<std::string>& direct_program_files() {
-  static const std::vector<std::string> files = {"kernels/luxgrid_types.h", "kernels/lg_math.h", "kernels/photometric.h",
-                                                 "kernels/direct.cl", "kernels/reduce.cl", "kernels/sensors.cl"};
+  static const std::vector<std::string> files = {"kernels/luxgrid_types.h", "kernels/lg_math.h",   "kernels/photometric.h",
+                                                 "kernels/occlusion.h",     "kernels/direct.cl",   "kernels/reduce.cl",
+                                                 "kernels/sensors.cl"};
   return files;
 }
 
@@ -131,16 +133,69 @@ void append_device_luminaires(const LuminaireInstance& l, std::vector<lg_luminai
   }
 }
 
+OccludedGeometry make_occluded_geometry(const Scene& scene, const std::vector<SceneFace>& faces) {
+  OccludedGeometry g;
+  const double luminaire_plane = scene.effective_luminaire_plane_height();
+  cl_int first = 0;
+  for (const SceneFace& f : faces) {
+    lg_face d{};
+    d.origin = to_float4(f.origin[0], f.origin[1], f.origin[2]);
+    d.u_axis = to_float4(f.u_axis[0], f.u_axis[1], f.u_axis[2]);
+    d.v_axis = to_float4(f.v_axis[0], f.v_axis[1], f.v_axis[2]);
+    // normal.w: the region tests a sample point of a partial cell takes (kernels/direct.cl, lg_on_face).
+    d.normal = to_float4(f.normal[0], f.normal[1], f.normal[2], (f.region.empty() ? 0 : 1) + (f.holes.empty() ? 0 : 2));
+    d.du = static_cast<cl_float>(f.du);
+    d.dv = static_cast<cl_float>(f.dv);
+    d.nu = f.nu;
+    d.nv = f.nv;
+    first = (first + LG_TEXEL_ALIGN - 1) / LG_TEXEL_ALIGN * LG_TEXEL_ALIGN;
+    d.first_texel = first;
+    d.is_wall = f.kind == FaceKind::wall ? 1 : 0;
+    d.band_low_z = static_cast<cl_float>(scene.workplane_height);
+    d.band_high_z = static_cast<cl_float>(luminaire_plane);
+    g.cell_area.resize(static_cast<std::size_t>(first), 0.0f);
+    for (int iv = 0; iv < f.nv; ++iv)
+      for (int iu = 0; iu < f.nu; ++iu)
+        g.cell_area.push_back(static_cast<float>(f.whole_rectangle() ? f.du * f.dv : cell_part(f, iu, iv).area_m2));
+    first += f.nu * f.nv;
+    g.faces.push_back(d);
+  }
+  g.cell_area.resize(round_up(static_cast<std::size_t>(first), LG_TEXEL_ALIGN), 0.0f);
+  g.outline = room_outline_ccw(scene.room);
+  g.occluders = make_occluders(scene);
+  return g;
+}
+
 DirectEngine::DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face_count>& grids,
                            double workplane_height, double luminaire_plane_height,
                            const std::vector<const Photometry*>& distributions, std::size_t luminaire_capacity,
                            const DirectPathOverride& path)
     : runtime_(&runtime), faces_(make_face_table(grids, workplane_height, luminaire_plane_height)) {
-  for (const auto& g : grids) texel_count_ += g.texel_count();
+  luminaire_capacity_ = std::max<std::size_t>(1, luminaire_capacity);
+  setup(distributions, path);
+}
+
+DirectEngine::DirectEngine(ClRuntime& runtime, OccludedGeometry geometry, const std::vector<const Photometry*>& distributions,
+                           std::size_t luminaire_capacity, const DirectPathOverride& path)
+    : runtime_(&runtime), faces_(geometry.faces), occluded_(std::make_unique<OccludedGeometry>(std::move(geometry))) {
+  luminaire_capacity_ = std::max<std::size_t>(1, luminaire_capacity);
+  setup(distributions, path);
+}
+
+void DirectEngine::bind_occlusion(cl::Kernel& k, cl_uint first) {
+  k.setArg(first, static_cast<cl_int>(faces_.size()));
+  device_occluders_->bind(k, first + 1);
+  k.setArg(first + 6, cell_area_buf_);
+  k.setArg(first + 7, outline_buf_);
+  k.setArg(first + 8, static_cast<cl_int>(occluded_->outline.size()));
+}
+
+void DirectEngine::setup(const std::vector<const Photometry*>& distributions, const DirectPathOverride& path) {
+  ClRuntime& runtime = *runtime_;
+  for (const lg_face& f : faces_) texel_count_ += static_cast<std::size_t>(f.nu) * static_cast<std::size_t>(f.nv);
   const lg_face& last = faces_.back();
   slot_count_ = round_up(static_cast<std::size_t>(last.first_texel) + static_cast<std::size_t>(last.nu) * static_cast<std::size_t>(last.nv),
                          LG_TEXEL_ALIGN);
-  luminaire_capacity_ = std::max<std::size_t>(1, luminaire_capacity);
   const std::string device = runtime.display_name();
   try {
     cl::Device& dev = runtime.device();
@@ -162,7 +217,8 @@ DirectEngine::DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face
 
     // Luminaires go to constant memory when they fit beside the face and LID tables.
     const std::size_t constant_bytes = dev.getInfo<CL_DEVICE_MAX_CONSTANT_BUFFER_SIZE>();
-    const std::size_t tables = faces_.size() * sizeof(lg_face) + atlas_.lids.size() * sizeof(lg_lid);
+    // The occlusion variant keeps its faces in global memory (a scene may have thousands).
+    const std::size_t tables = (occluded_ ? 0 : faces_.size() * sizeof(lg_face)) + atlas_.lids.size() * sizeof(lg_lid);
     if (tables + 1024 > constant_bytes) {
       // A device limit, not bad input: the same scene runs on a device with more constant memory.
       throw RuntimeError(device + ": the scene's " + std::to_string(atlas_.lids.size()) +
@@ -170,7 +226,8 @@ DirectEngine::DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face
                          std::to_string(constant_bytes) + " bytes)");
     }
     luminaires_constant_ = tables + luminaire_capacity_ * sizeof(lg_luminaire) + 1024 <= constant_bytes;
-    program_ = runtime.build_program(direct_program_files(), direct_program_options(luminaires_constant_, lid_image_),
+    program_ = runtime.build_program(direct_program_files(),
+                                     direct_program_options(luminaires_constant_, lid_image_) + (occluded_ ? " -DLG_OCCLUSION" : ""),
                                      &build_report_);
     vector_kernel_ = path.vector_kernel.value_or(prefers_explicit_vectors(runtime.info()));
     far_kernel_ = cl::Kernel(program_, vector_kernel_ ? "lg_direct_far8" : "lg_direct_far");
@@ -212,7 +269,7 @@ DirectEngine::DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face
     luminaires_buf_ = cl::Buffer(ctx, CL_MEM_READ_ONLY, luminaire_capacity_ * sizeof(lg_luminaire));
     direct_buf_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, slot_count_ * sizeof(float));
     bound_buf_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, slot_count_ * sizeof(float));
-    face_max_buf_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, LG_FACE_COUNT * sizeof(float));
+    face_max_buf_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, faces_.size() * sizeof(float));
     refine_list_buf_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, slot_count_ * sizeof(cl_int));
     refine_count_buf_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_int));
     partial_buf_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, group_count_ * LG_FLUX_CHANNELS * sizeof(float));
@@ -249,6 +306,21 @@ DirectEngine::DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face
     reduce_kernel_.setArg(0, partial_buf_);
     reduce_kernel_.setArg(1, static_cast<cl_int>(group_count_));
     reduce_kernel_.setArg(2, channel_buf_);
+    if (occluded_) {
+      device_occluders_ = std::make_unique<DeviceOccluders>(runtime, occluded_->occluders);
+      cell_area_buf_ = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, occluded_->cell_area.size() * sizeof(float),
+                                  occluded_->cell_area.data());
+      std::vector<cl_float2> outline(std::max<std::size_t>(1, occluded_->outline.size()));
+      for (std::size_t i = 0; i < occluded_->outline.size(); ++i) {
+        outline[i].s[0] = static_cast<float>(occluded_->outline[i][0]);
+        outline[i].s[1] = static_cast<float>(occluded_->outline[i][1]);
+      }
+      outline_buf_ = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, outline.size() * sizeof(cl_float2), outline.data());
+      bind_occlusion(far_kernel_, 11);
+      bind_occlusion(face_max_kernel_, 3);
+      bind_occlusion(select_kernel_, 7);
+      bind_occlusion(refine_kernel_, 12);
+    }
   } catch (const cl::Error& e) {
     rethrow_cl_error(e, device, "setting up the direct stage");
   }
@@ -299,6 +371,7 @@ void DirectEngine::set_sensors(const std::vector<Sensor>& sensors) {
     sensor_kernel_.setArg(7, sensors_buf_);
     sensor_kernel_.setArg(8, static_cast<cl_int>(sensors_.size()));
     sensor_kernel_.setArg(9, sensor_lux_buf_);
+    if (occluded_) bind_occlusion(sensor_kernel_, 10);
   } catch (const cl::Error& e) {
     rethrow_cl_error(e, runtime_->display_name(), "uploading sensors");
   }
@@ -322,7 +395,7 @@ void DirectEngine::run(DirectRun& out, bool read_texels) {
     far_kernel_.setArg(2, n_lum);
     q.enqueueNDRangeKernel(far_kernel_, cl::NullRange, cl::NDRange(round_up(far_items_, far_local_)),
                            cl::NDRange(far_local_), nullptr, &far);
-    q.enqueueNDRangeKernel(face_max_kernel_, cl::NullRange, cl::NDRange(LG_FACE_COUNT), cl::NullRange, nullptr, &face_max);
+    q.enqueueNDRangeKernel(face_max_kernel_, cl::NullRange, cl::NDRange(faces_.size()), cl::NullRange, nullptr, &face_max);
     q.enqueueNDRangeKernel(select_kernel_, cl::NullRange, cl::NDRange(round_up(slot_count_, local_size_)),
                            cl::NDRange(local_size_), nullptr, &select);
     // The refine launch needs the list's length: one 4-byte read (the only wait inside an update).
@@ -335,15 +408,17 @@ void DirectEngine::run(DirectRun& out, bool read_texels) {
       q.enqueueNDRangeKernel(refine_kernel_, cl::NullRange, cl::NDRange(round_up(refined, refine_local)),
                              cl::NDRange(refine_local), nullptr, &refine);
     }
-    q.enqueueNDRangeKernel(flux_kernel_, cl::NullRange, cl::NDRange(group_count_ * flux_local_), cl::NDRange(flux_local_),
-                           nullptr, &flux);
-    q.enqueueNDRangeKernel(reduce_kernel_, cl::NullRange, cl::NDRange(LG_FLUX_CHANNELS), cl::NullRange, nullptr, &reduce);
+    if (!occluded_) {  // the occlusion variant's fluxes come from the texels, on the host
+      q.enqueueNDRangeKernel(flux_kernel_, cl::NullRange, cl::NDRange(group_count_ * flux_local_), cl::NDRange(flux_local_),
+                             nullptr, &flux);
+      q.enqueueNDRangeKernel(reduce_kernel_, cl::NullRange, cl::NDRange(LG_FLUX_CHANNELS), cl::NullRange, nullptr, &reduce);
+    }
     if (!sensors_.empty()) {
       sensor_kernel_.setArg(1, n_lum);
       q.enqueueNDRangeKernel(sensor_kernel_, cl::NullRange, cl::NDRange(sensors_.size()), cl::NullRange, nullptr, &sensors);
     }
     std::array<float, LG_FLUX_CHANNELS> channels{};
-    q.enqueueReadBuffer(channel_buf_, CL_FALSE, 0, sizeof(channels), channels.data(), nullptr, &read_flux);
+    if (!occluded_) q.enqueueReadBuffer(channel_buf_, CL_FALSE, 0, sizeof(channels), channels.data(), nullptr, &read_flux);
     if (read_texels) {
       slots_.resize(slot_count_);
       q.enqueueReadBuffer(direct_buf_, CL_FALSE, 0, slot_count_ * sizeof(float), slots_.data(), nullptr, &read_texels_ev);
@@ -368,9 +443,9 @@ void DirectEngine::run(DirectRun& out, bool read_texels) {
     out.refine_ms = refine() ? event_ms(refine) : 0.0;
     out.refined_texels = refined;
     out.kernel_ms = event_ms(far) + event_ms(face_max) + event_ms(select) + out.refine_ms;
-    out.reduction_ms = event_ms(flux) + event_ms(reduce);
+    out.reduction_ms = occluded_ ? 0.0 : event_ms(flux) + event_ms(reduce);
     out.sensors_ms = sensors() ? event_ms(sensors) : 0.0;
-    out.readback_ms = event_ms(read_flux) + (read_texels ? event_ms(read_texels_ev) : 0.0) +
+    out.readback_ms = (occluded_ ? 0.0 : event_ms(read_flux)) + (read_texels ? event_ms(read_texels_ev) : 0.0) +
                       (sensors_.empty() ? 0.0 : event_ms(read_sensors)) + event_ms(read_count);
   } catch (const cl::Error& e) {
     rethrow_cl_error(e, runtime_->display_name(), "running the direct stage");

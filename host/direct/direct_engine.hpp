@@ -3,6 +3,7 @@
 // uploaded once; set_luminaires() rewrites only the luminaire buffer (80 bytes each), so moving
 // a luminaire costs one small write and one launch. Results: per-texel direct illuminance,
 // the 9 flux channels (7 faces + frieze + walls bands), sensor values, per-stage timings.
+#include <luxgrid/geometry.hpp>
 #include <luxgrid/results.hpp>
 
 #include <array>
@@ -12,6 +13,7 @@
 #include "host/cl/cl_runtime.hpp"
 #include "host/cl/device_types.hpp"
 #include "host/direct/lid_atlas.hpp"
+#include "host/direct/occlusion_device.hpp"
 #include "host/direct/opening.hpp"
 
 #include <memory>
@@ -51,6 +53,20 @@ std::size_t device_entry_count(const OpeningEmitters* opening);
 /// The emitters of the file's luminous opening; null when it is a point.
 std::shared_ptr<const OpeningEmitters> make_opening_emitters(const Photometry& p);
 
+/// A scene of any shape as the direct kernels' occlusion variant sees it (-DLG_OCCLUSION,
+/// docs/geometry.md): every face, the exact area of each slot's cell part (0 for absent cells
+/// and padding), the outline for the region tests, and the occluders.
+struct OccludedGeometry {
+  std::vector<lg_face> faces;   ///< first_texel aligned as make_face_table does; normal.w: region flags
+  std::vector<float> cell_area; ///< per slot
+  std::vector<Vec2> outline;    ///< counter-clockwise, room coordinates (empty: no region test needs it)
+  Occluders occluders;
+};
+
+/// The device view of scene_faces(): faces in that order, with the region flags (1: inside the
+/// outline, 2: outside the boxes the face crosses) and each cell's part area.
+OccludedGeometry make_occluded_geometry(const Scene& scene, const std::vector<SceneFace>& faces);
+
 struct DirectRun {
   std::vector<float> direct_lux;                           ///< flat, face table order; initial (no MF)
   std::array<double, LG_FLUX_CHANNELS> channel_flux_lm{};  ///< initial lumens
@@ -73,6 +89,11 @@ class DirectEngine {
   DirectEngine(ClRuntime& runtime, const std::array<FaceGrid, k_face_count>& grids, double workplane_height,
                double luminaire_plane_height, const std::vector<const Photometry*>& distributions,
                std::size_t luminaire_capacity, const DirectPathOverride& path = {});
+  /// A scene with an outline or obstacles: the occlusion variant of the kernels. The device
+  /// computes the texels and sensors; the fluxes come from the texels on the host
+  /// (DirectRun::channel_flux_lm stays 0).
+  DirectEngine(ClRuntime& runtime, OccludedGeometry geometry, const std::vector<const Photometry*>& distributions,
+               std::size_t luminaire_capacity, const DirectPathOverride& path = {});
 
   void set_luminaires(const std::vector<LuminaireInstance>& luminaires);
   void set_sensors(const std::vector<Sensor>& sensors);
@@ -88,8 +109,11 @@ class DirectEngine {
   std::size_t work_group_size() const { return local_size_; }
   bool luminaires_in_constant_memory() const { return luminaires_constant_; }
   bool lid_in_image() const { return lid_image_; }
+  bool occlusion() const { return occluded_ != nullptr; }
 
  private:
+  void setup(const std::vector<const Photometry*>& distributions, const DirectPathOverride& path);
+  void bind_occlusion(cl::Kernel& k, cl_uint first);
   ClRuntime* runtime_;
   std::vector<lg_face> faces_;
   LidAtlas atlas_;
@@ -115,6 +139,11 @@ class DirectEngine {
   cl::Buffer faces_buf_, lids_buf_, angles_buf_, luts_buf_, luminaires_buf_, direct_buf_, bound_buf_, face_max_buf_,
       refine_list_buf_, refine_count_buf_, partial_buf_, channel_buf_, sensors_buf_, sensor_lux_buf_, atlas_buf_;
   cl::Image2D atlas_image_;
+
+  // Declared after faces_: the occlusion constructor copies the faces before it moves the rest.
+  std::unique_ptr<OccludedGeometry> occluded_;
+  std::unique_ptr<DeviceOccluders> device_occluders_;
+  cl::Buffer cell_area_buf_, outline_buf_;
 
   void set_lid_args(cl::Kernel& k, int first);
 };

@@ -57,8 +57,9 @@ std::vector<int> device_segments_blocked(ClRuntime& runtime, const Occluders& oc
   std::vector<int> out(segments.size(), 0);
   if (segments.empty()) return out;
   static const std::vector<std::string> files = {"kernels/luxgrid_types.h", "kernels/occlusion.h", "kernels/visibility.cl"};
+  // -DLG_VISIBILITY: the segment test alone, without the direct kernels' occlusion variant.
   try {
-    cl::Program program = runtime.build_program(files, "-cl-std=CL1.2");
+    cl::Program program = runtime.build_program(files, "-cl-std=CL1.2 -DLG_VISIBILITY");
     cl::Kernel kernel(program, "lg_segments_blocked");
     std::vector<lg_float4> a, b;
     for (const auto& s : segments) {

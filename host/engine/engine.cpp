@@ -1,6 +1,7 @@
 // The public Engine: scene -> photometry -> device -> solve -> results (one direction only).
 #include <luxgrid/engine.hpp>
 #include <luxgrid/error.hpp>
+#include <luxgrid/geometry.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -61,16 +62,17 @@ std::optional<IndirectMode> effective_mode(const Scene& scene, const EngineOptio
 Scene validated(Scene scene, const EngineOptions& options) {
   validate_scene(scene);
   if (!scene.is_empty_box()) {
-    if (effective_mode(scene, options) == IndirectMode::basic)
+    const std::optional<IndirectMode> mode = effective_mode(scene, options);
+    if (mode == IndirectMode::basic)
       throw InputError(scene.name + ": /indirect: --indirect basic: the CIE Basic Method assumes an empty rectangular "
                                     "room; a room with an outline or obstacles is computed in radiosity mode");
-    // The scene is valid (its outline, obstacles and texel budget are checked above, and
-    // scene_faces() builds its faces and partial cells), but the direct kernels do not test
-    // occlusion and the engine's grids are still the box's seven faces: refuse rather than
-    // compute an empty box in its place (docs/geometry.md, "Status").
-    throw RuntimeError(scene.name + ": rooms with an outline or obstacles are validated, but their light is not "
-                                    "computed yet: the occlusion in the direct and radiosity stages is still to come "
-                                    "(docs/geometry.md)");
+    // The direct stage computes such rooms with occlusion; the radiosity exchange between
+    // faces of any orientation, with visibility, is still to come (docs/geometry.md, "Status").
+    // Refuse rather than compute the interreflections of an empty box in its place.
+    if (mode)
+      throw RuntimeError(scene.name + ": the radiosity mode does not compute rooms with an outline or obstacles yet; "
+                                      "compute their direct light with --direct-only (docs/geometry.md)");
+    return scene;
   }
   if (effective_mode(scene, options) == IndirectMode::radiosity) {
     check_patch_budget(scene, scene.workplane_height, scene.effective_luminaire_plane_height());
@@ -85,6 +87,12 @@ struct Engine::Impl {
   EngineOptions options;
   detail::ClRuntime runtime;
   std::array<FaceGrid, k_face_count> grids;
+  // A room with an outline or obstacles (direct light only, for now): its faces, their grids
+  // and, per face, the cells' parts (empty when every cell is whole).
+  bool general = false;
+  std::vector<SceneFace> general_faces;
+  std::vector<FaceGrid> general_grids;
+  std::vector<std::vector<CellPart>> general_parts;
   detail::WallBands bands;
   std::vector<const Photometry*> distributions;  // unique, atlas order
   std::vector<int> luminaire_lid;                // per luminaire
@@ -106,7 +114,8 @@ struct Engine::Impl {
   Impl(Scene s, const EngineOptions& o) : scene(validated(std::move(s), o)), options(o), runtime(o.device) {
     geometry_key = scene_geometry_key(scene);
     bands = {scene.workplane_height, scene.effective_luminaire_plane_height()};
-    grids = make_face_grids(scene.room, bands.workplane_height, scene.texel_size);
+    general = !scene.is_empty_box();
+    if (!general) grids = make_face_grids(scene.room, bands.workplane_height, scene.texel_size);
 
     for (const auto& l : scene.luminaires) {
       const Photometry* p = l.photometry.get();
@@ -134,10 +143,46 @@ struct Engine::Impl {
       luminaire_opening.push_back(e);
       entries += detail::device_entry_count(e.get());
     }
-    direct = std::make_unique<detail::DirectEngine>(runtime, grids, bands.workplane_height, bands.luminaire_plane_height,
-                                                     distributions, entries);
+    if (general) {
+      general_faces = scene_faces(scene);
+      for (const SceneFace& f : general_faces) {
+        FaceGrid g;
+        g.name = f.name;
+        if (f.kind == FaceKind::floor) g.face = Face::floor;
+        if (f.kind == FaceKind::ceiling) g.face = Face::ceiling;
+        if (f.kind == FaceKind::workplane) g.face = Face::workplane;
+        g.nu = f.nu;
+        g.nv = f.nv;
+        g.origin = f.origin;
+        g.u_axis = f.u_axis;
+        g.v_axis = f.v_axis;
+        g.normal = f.normal;
+        g.du = f.du;
+        g.dv = f.dv;
+        general_grids.push_back(g);
+        std::vector<CellPart> parts;
+        if (!f.whole_rectangle()) {
+          parts.reserve(f.texel_count());
+          for (int iv = 0; iv < f.nv; ++iv)
+            for (int iu = 0; iu < f.nu; ++iu) parts.push_back(cell_part(f, iu, iv));
+        }
+        general_parts.push_back(std::move(parts));
+      }
+      direct = std::make_unique<detail::DirectEngine>(runtime, detail::make_occluded_geometry(scene, general_faces),
+                                                       distributions, entries);
+    } else {
+      direct = std::make_unique<detail::DirectEngine>(runtime, grids, bands.workplane_height, bands.luminaire_plane_height,
+                                                       distributions, entries);
+    }
     direct->set_sensors(scene.sensors);
     upload_luminaires();
+    if (general) {
+      const Reflectances& r = scene.reflectance;
+      reflectance_used = {{"ceiling", r.ceiling}, {"frieze", r.frieze.value_or(r.walls)}, {"walls", r.walls}};
+      if (r.workplane) reflectance_used["workplane"] = *r.workplane;
+      if (r.floor) reflectance_used["floor"] = *r.floor;
+      return;
+    }
 
     system = detail::basic_method_system({scene.room.length, scene.room.width, scene.room.height, bands.workplane_height,
                                           bands.luminaire_plane_height});
@@ -191,20 +236,11 @@ struct Engine::Impl {
   }
 
   Results compute() {
+    if (general) return compute_general();
     const auto t0 = Clock::now();
     Results res;
-    res.scene_name = scene.name;
-    res.device = runtime.display_name();
     res.indirect_mode = indirect->mode();
-    res.maintenance_factor = scene.maintenance_factor;
-    res.luminaire_count = static_cast<int>(scene.luminaires.size());
-    res.reflectance_used = reflectance_used;
-    for (double lm : luminaire_lumens) res.luminaire_lumens += lm;
-    for (std::size_t i = 0; i < scene.luminaires.size(); ++i) {
-      const LuminaireSpec& l = scene.luminaires[i];
-      res.luminaire_items.push_back({l.photometry_path, luminaire_lumens[i], luminaire_opening[i] == nullptr,
-                                     luminous_opening_shape(*l.photometry), l.photometry->warnings});
-    }
+    fill_header(res);
 
     direct->run(last_run, true);
     indirect->solve(last_run, last_solution);
@@ -218,6 +254,126 @@ struct Engine::Impl {
     // Utilance: a ratio of initial fluxes (CIE 52), so without the maintenance factor.
     const double wp_flux = sol.total_flux_lm[static_cast<std::size_t>(Surface::workplane)];
     res.utilance = res.luminaire_lumens > 0 ? wp_flux / res.luminaire_lumens : 0.0;
+    fill_sensors(res, sensor_indirect);
+    res.solver = sol.report;
+    res.warnings = runtime.warnings();
+    res.warnings.insert(res.warnings.end(), indirect->setup_warnings().begin(), indirect->setup_warnings().end());
+    res.warnings.insert(res.warnings.end(), sol.warnings.begin(), sol.warnings.end());
+    fill_timing(res, sol.solve_ms, sol.gather_ms, t0);
+    return res;
+  }
+
+  // A room with an outline or obstacles, direct light only: every face from the texels, the
+  // fluxes summed on the host over each cell's part (the device's flux channels are the box's).
+  Results compute_general() {
+    const auto t0 = Clock::now();
+    Results res;
+    res.indirect_mode = "none";
+    fill_header(res);
+    direct->run(last_run, true);
+    const double mf = scene.maintenance_factor;
+    std::size_t first = 0;
+    double wall_frieze = 0, wall_band = 0, frieze_flux = 0, walls_flux = 0;
+    for (std::size_t f = 0; f < general_faces.size(); ++f) {
+      const SceneFace& sf = general_faces[f];
+      const std::vector<CellPart>& parts = general_parts[f];
+      FaceResult fr;
+      fr.grid = general_grids[f];
+      const std::size_t n = fr.grid.texel_count();
+      fr.direct_lux.resize(n);
+      fr.indirect_lux.assign(n, 0.0f);
+      if (!parts.empty()) {
+        fr.cell_area_m2.resize(n);
+        fr.centroid_uv.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+          fr.cell_area_m2[i] = parts[i].area_m2;
+          fr.centroid_uv[i] = parts[i].centroid_uv;
+        }
+      }
+      double sum = 0, area = 0, mn = std::numeric_limits<double>::infinity(), mx = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const float e = static_cast<float>(mf) * last_run.direct_lux[first + i];
+        fr.direct_lux[i] = e;
+        if (!fr.present(i)) {
+          // An absent cell holds no value (NaN, as in its EXR); outputs and statistics skip it.
+          fr.direct_lux[i] = fr.indirect_lux[i] = std::numeric_limits<float>::quiet_NaN();
+          continue;
+        }
+        const double a = fr.area_of(i);
+        sum += e * a;
+        area += a;
+        ++fr.cells;
+        mn = std::min(mn, static_cast<double>(e));
+        mx = std::max(mx, static_cast<double>(e));
+        if (sf.kind == FaceKind::wall) {
+          // The Basic Method bands of the room's walls (summary.json "surfaces"), by the
+          // fraction of the row in each band.
+          const double z0 = sf.origin[2] + static_cast<double>(i / static_cast<std::size_t>(sf.nu)) * sf.dv;
+          frieze_flux += e * a * bands.frieze_length(z0, z0 + sf.dv) / sf.dv;
+          walls_flux += e * a * bands.walls_length(z0, z0 + sf.dv) / sf.dv;
+        }
+      }
+      if (sf.kind == FaceKind::wall) {
+        wall_frieze += sf.size_u * bands.frieze_length(0.0, sf.size_v);
+        wall_band += sf.size_u * bands.walls_length(0.0, sf.size_v);
+      }
+      fr.area_m2 = area;
+      fr.direct_flux_lm = sum;
+      fr.mean_lux = area > 0 ? sum / area : 0.0;
+      fr.min_lux = fr.cells > 0 ? mn : 0.0;
+      fr.max_lux = mx;
+      if (sf.obstacle >= 0) {
+        const std::string& owner = scene.obstacles[static_cast<std::size_t>(sf.obstacle)].name;
+        if (res.obstacles.empty() || res.obstacles.back().first != owner) res.obstacles.push_back({owner, {}});
+        res.obstacles.back().second.push_back(sf.name);
+      }
+      res.faces.push_back(std::move(fr));
+      first += n;
+    }
+    // Obstacles whose every face lies flat against another still belong to the list.
+    std::vector<std::pair<std::string, std::vector<std::string>>> all;
+    for (const Obstacle& o : scene.obstacles) {
+      const auto it = std::find_if(res.obstacles.begin(), res.obstacles.end(), [&](const auto& e) { return e.first == o.name; });
+      all.push_back(it != res.obstacles.end() ? *it : std::make_pair(o.name, std::vector<std::string>{}));
+    }
+    res.obstacles = std::move(all);
+    const auto band = [&](Surface s, double area_m2, double flux) {
+      SurfaceResult& x = res.surfaces[static_cast<std::size_t>(s)];
+      x.area_m2 = area_m2;
+      if (area_m2 <= 0) return;
+      x.direct_flux_lm = x.total_flux_lm = flux;
+      x.direct_lux = x.mean_lux = flux / area_m2;
+    };
+    const FaceResult& ceiling = res.face(Face::ceiling);
+    const FaceResult& wp = res.face(Face::workplane);
+    band(Surface::ceiling, ceiling.area_m2, ceiling.direct_flux_lm);
+    band(Surface::frieze, wall_frieze, frieze_flux);
+    band(Surface::walls, wall_band, walls_flux);
+    band(Surface::workplane, wp.area_m2, wp.direct_flux_lm);
+    fill_workplane_metrics(res);
+    res.utilance = res.luminaire_lumens > 0 ? wp.direct_flux_lm / mf / res.luminaire_lumens : 0.0;
+    fill_sensors(res, std::vector<double>(scene.sensors.size(), 0.0));
+    res.solver = SolverReport{};
+    res.warnings = runtime.warnings();
+    fill_timing(res, 0.0, 0.0, t0);
+    return res;
+  }
+
+  void fill_header(Results& res) const {
+    res.scene_name = scene.name;
+    res.device = runtime.display_name();
+    res.maintenance_factor = scene.maintenance_factor;
+    res.luminaire_count = static_cast<int>(scene.luminaires.size());
+    res.reflectance_used = reflectance_used;
+    for (double lm : luminaire_lumens) res.luminaire_lumens += lm;
+    for (std::size_t i = 0; i < scene.luminaires.size(); ++i) {
+      const LuminaireSpec& l = scene.luminaires[i];
+      res.luminaire_items.push_back({l.photometry_path, luminaire_lumens[i], luminaire_opening[i] == nullptr,
+                                     luminous_opening_shape(*l.photometry), l.photometry->warnings});
+    }
+  }
+
+  void fill_sensors(Results& res, const std::vector<double>& sensor_indirect) const {
     for (std::size_t i = 0; i < scene.sensors.size(); ++i) {
       SensorResult sr;
       sr.sensor = scene.sensors[i];
@@ -225,11 +381,9 @@ struct Engine::Impl {
       sr.indirect_lux = sensor_indirect[i];
       res.sensors.push_back(sr);
     }
-    res.solver = sol.report;
-    res.warnings = runtime.warnings();
-    res.warnings.insert(res.warnings.end(), indirect->setup_warnings().begin(), indirect->setup_warnings().end());
-    res.warnings.insert(res.warnings.end(), sol.warnings.begin(), sol.warnings.end());
+  }
 
+  void fill_timing(Results& res, double solve_ms, double gather_ms, Clock::time_point t0) const {
     res.timing.upload_ms = last_run.upload_ms;
     res.timing.direct_kernel_ms = last_run.kernel_ms;
     res.timing.direct_refine_ms = last_run.refine_ms;
@@ -237,10 +391,9 @@ struct Engine::Impl {
     res.timing.reduction_ms = last_run.reduction_ms;
     res.timing.sensors_ms = last_run.sensors_ms;
     res.timing.readback_ms = last_run.readback_ms;
-    res.timing.solve_ms = sol.solve_ms;
-    res.timing.indirect_ms = sol.gather_ms;
+    res.timing.solve_ms = solve_ms;
+    res.timing.indirect_ms = gather_ms;
     res.timing.total_ms = ms_since(t0);
-    return res;
   }
 
   // Area means and fluxes of the four surfaces from initial fluxes (maintained figures).
@@ -265,6 +418,7 @@ struct Engine::Impl {
   void fill_faces(Results& res, const std::vector<float>& indirect_lux) const {
     const auto mf = static_cast<float>(scene.maintenance_factor);
     std::size_t first = 0;
+    res.faces.resize(k_face_count);
     for (std::size_t f = 0; f < k_face_count; ++f) {
       FaceResult& fr = res.faces[f];
       fr.grid = grids[f];
@@ -287,8 +441,14 @@ struct Engine::Impl {
       fr.min_lux = mn;
       fr.max_lux = mx;
       fr.direct_flux_lm = direct_sum * fr.grid.cell_area_m2();
+      fr.area_m2 = fr.grid.area_m2();
+      fr.cells = n;
       first += n;
     }
+    fill_workplane_metrics(res);
+  }
+
+  void fill_workplane_metrics(Results& res) const {
     const FaceResult& wp = res.face(Face::workplane);
     res.workplane.mean_lux = wp.mean_lux;
     res.workplane.min_lux = wp.min_lux;
@@ -329,7 +489,7 @@ Engine& Engine::operator=(Engine&&) noexcept = default;
 
 const Scene& Engine::scene() const { return impl_->scene; }
 std::string Engine::device_name() const { return impl_->runtime.display_name(); }
-std::string Engine::indirect_mode() const { return impl_->indirect->mode(); }
+std::string Engine::indirect_mode() const { return impl_->indirect ? impl_->indirect->mode() : "none"; }
 std::size_t Engine::texel_count() const { return impl_->direct->texel_count(); }
 KernelBuildInfo Engine::kernel_build() const {
   const auto& r = impl_->direct->build_report();
@@ -369,6 +529,9 @@ void Engine::set_luminaires_from(const Scene& other) {
 
 ScalarBaseline Engine::run_scalar_baseline() {
   auto& d = *impl_->direct;
+  if (d.occlusion())
+    throw RuntimeError(impl_->scene.name + ": the scalar baseline computes the empty box only; a room with an outline or "
+                                           "obstacles has none yet");
   if (impl_->last_run.direct_lux.size() != d.texel_count()) impl_->compute();
   const auto t0 = Clock::now();
   const auto scalar = detail::scalar_direct_lux(d.face_table(), d.device_luminaires(), d.atlas());

@@ -32,9 +32,17 @@ std::string format_lux(double v) {
   return format_short(v, a < 10 ? 2 : (a < 100 ? 1 : 0));
 }
 
+/// The box room's seven faces carry their Face; every other face (a room of any shape, an
+/// obstacle) only its name.
+bool is_box_face(const FaceGrid& g) { return g.name.empty() || g.name == face_name(g.face); }
+
 std::string face_title(const FaceGrid& g) {
   const int k = main_axis(g.normal);
   const std::string where = std::string(1, axis_letter(k)) + " = " + format_short(g.origin[static_cast<std::size_t>(k)], 3) + " m";
+  if (!is_box_face(g)) {
+    if (std::abs(g.normal[2]) > 0.5) return g.name + " (z = " + format_short(g.origin[2], 3) + " m): plan view from above";
+    return g.name + ": seen from the side it faces, +z up";
+  }
   const std::string name(face_name(g.face));
   switch (g.face) {
     case Face::floor:
@@ -87,9 +95,27 @@ void face_view(Face face, Vec3& right, Vec3& up) {
   }
 }
 
+void face_view(const FaceGrid& g, Vec3& right, Vec3& up) {
+  if (is_box_face(g)) {
+    face_view(g.face, right, up);
+    return;
+  }
+  if (std::abs(g.normal[2]) > 0.5) {
+    // A horizontal face of a room of any shape or of a box: a plan from above in its own axes
+    // (a bottom, like the ceiling, as the reflected plan).
+    right = g.u_axis;
+    up = g.v_axis;
+    return;
+  }
+  // A vertical face, seen from the side it faces with +z up: right x up = the normal, so
+  // right = z x n (a room's wall from inside, an obstacle's side from outside).
+  up = {0, 0, 1};
+  right = {-g.normal[1], g.normal[0], 0};
+}
+
 FaceImageLayout face_image_layout(const FaceGrid& g) {
   FaceImageLayout l;
-  face_view(g.face, l.right, l.up);
+  face_view(g, l.right, l.up);
   l.nu = g.nu;
   l.transposed = std::abs(dot(g.v_axis, l.right)) > std::abs(dot(g.u_axis, l.right));
   const Vec3& h_axis = l.transposed ? g.v_axis : g.u_axis;  // grid axis along image x
@@ -142,7 +168,7 @@ Canvas render_face_png(const FaceResult& face, const ColorScale& scale, FacePngL
   const std::string subtitle = "total illuminance E in lx (maintained), one scale for all faces";
   std::string stats = "mean " + format_lux(face.mean_lux) + " lx   min " + format_lux(face.min_lux) + " lx   max " +
                       format_lux(face.max_lux) + " lx";
-  if (g.face == Face::workplane && face.mean_lux > 0)
+  if (g.name == face_name(Face::workplane) && face.mean_lux > 0)
     stats += "   U0 = " + format_fixed(face.min_lux / face.mean_lux, 2);
   const std::string caption = "E (lx)";
   const char hl = axis_letter(main_axis(l.right));
@@ -199,6 +225,7 @@ Canvas render_face_png(const FaceResult& face, const ColorScale& scale, FacePngL
   for (int y = 0; y < l.height; ++y)
     for (int x = 0; x < l.width; ++x) {
       const std::size_t i = l.texel_index(x, y);
+      if (!face.present(i)) continue;  // an absent cell keeps the background
       const double e = static_cast<double>(face.direct_lux[i]) + static_cast<double>(face.indirect_lux[i]);
       c.fill_rect(img_x + x * s, img_y + y * s, s, s, viridis(scale.normalise(e)));
     }

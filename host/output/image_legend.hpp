@@ -33,6 +33,9 @@ struct FaceImageLayout {
 ///   floor, ceiling, workplane: right +x, up +y (plan from above);
 ///   wall_y0: right -x, wall_y1: right +x, wall_x0: right +y, wall_x1: right -y; walls up +z.
 void face_view(Face face, Vec3& right, Vec3& up);
+/// The same for any face: the box room's by its Face; a horizontal face of another room or of
+/// an obstacle as a plan in its own (u, v); a vertical one seen from the side it faces, +z up.
+void face_view(const FaceGrid& grid, Vec3& right, Vec3& up);
 
 FaceImageLayout face_image_layout(const FaceGrid& grid);
 

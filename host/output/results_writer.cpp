@@ -8,6 +8,7 @@
 #include <luxgrid/results.hpp>
 
 #include <OpenImageIO/imageio.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cerrno>
@@ -17,6 +18,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <set>
 #include <stdexcept>
@@ -110,7 +112,13 @@ void write_face_csv(const FaceResult& f, const fs::path& p) {
   for (int iv = 0; iv < g.nv; ++iv) {
     for (int iu = 0; iu < g.nu; ++iu) {
       const std::size_t i = static_cast<std::size_t>(iv) * static_cast<std::size_t>(g.nu) + static_cast<std::size_t>(iu);
-      const Vec3 c = g.texel_centre(iu, iv);
+      // Present cells only; a partial cell's row gives the centroid of its part (contract).
+      if (!f.present(i)) continue;
+      Vec3 c = g.texel_centre(iu, iv);
+      if (!f.centroid_uv.empty()) {
+        const Vec2& m = f.centroid_uv[i];
+        for (std::size_t k = 0; k < 3; ++k) c[k] = g.origin[k] + m[0] * g.u_axis[k] + m[1] * g.v_axis[k];
+      }
       append_coord(b, c[0]);
       b += ',';
       append_coord(b, c[1]);
@@ -166,12 +174,12 @@ void write_face_exr(const FaceResult& f, const fs::path& p) {
   for (int y = 0; y < l.height; ++y)
     for (int x = 0; x < l.width; ++x)
       pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(l.width) + static_cast<std::size_t>(x)] =
-          f.total_lux(l.texel_index(x, y));
+          f.present(l.texel_index(x, y)) ? f.total_lux(l.texel_index(x, y)) : std::numeric_limits<float>::quiet_NaN();
   OIIO::ImageSpec spec(l.width, l.height, 1, OIIO::TypeDesc::FLOAT);
   spec.channelnames = {"Y"};
-  spec.attribute("ImageDescription", std::string("luxgrid ") + std::string(face_name(f.grid.face)) +
-                                         ": total illuminance in lx (maintained)");
-  spec.attribute("luxgrid:face", std::string(face_name(f.grid.face)));
+  spec.attribute("ImageDescription", "luxgrid " + f.grid.name + ": total illuminance in lx (maintained)" +
+                                         (f.whole() ? "" : "; NaN where a cell lies off the face"));
+  spec.attribute("luxgrid:face", f.grid.name);
   spec.attribute("luxgrid:unit", "lx");
   write_oiio(p, spec, OIIO::TypeDesc::FLOAT, pixels.data());
 }
@@ -185,11 +193,25 @@ void write_face_png(const FaceResult& f, const ColorScale& scale, const fs::path
 // ---------------------------------------------------------------------------------------------
 // The result folder.
 
-/// Every name a result set may hold; anything else in an existing OUTDIR belongs to the user.
-std::set<std::string> result_file_names() {
+/// Every name a result set in `dir` may hold; anything else in an existing OUTDIR belongs to
+/// the user. A room of any shape names its faces (wall_3, desk-1.top) in its summary.json.
+std::set<std::string> result_file_names(const fs::path& dir) {
   std::set<std::string> names = {"summary.json", "sensors.csv"};
-  for (Face f : k_all_faces)
-    for (const char* ext : {".csv", ".exr", ".png"}) names.insert(std::string(face_name(f)) + ext);
+  std::vector<std::string> faces;
+  for (Face f : k_all_faces) faces.emplace_back(face_name(f));
+  std::ifstream in(dir / "summary.json", std::ios::binary);
+  if (in) {
+    try {
+      const nlohmann::json j = nlohmann::json::parse(in);
+      if (j.is_object() && j.contains("faces") && j["faces"].is_object())
+        for (const auto& item : j["faces"].items())
+          if (item.key().find('/') == std::string::npos && item.key().find('\\') == std::string::npos) faces.push_back(item.key());
+    } catch (const nlohmann::json::exception&) {
+      // not one of ours: only the fixed names count
+    }
+  }
+  for (const std::string& f : faces)
+    for (const char* ext : {".csv", ".exr", ".png"}) names.insert(f + ext);
   return names;
 }
 
@@ -284,7 +306,7 @@ void install_file_by_file(const fs::path& tmp, const fs::path& target, const std
   std::vector<std::pair<fs::path, fs::path>> aside;  // (final, old copy)
   std::vector<fs::path> installed;
   try {
-    for (const std::string& name : result_file_names()) {
+    for (const std::string& name : result_file_names(target)) {
       const fs::path old = target / name;
       std::error_code ec;
       if (!fs::exists(fs::symlink_status(old, ec))) continue;
@@ -313,7 +335,7 @@ void install_file_by_file(const fs::path& tmp, const fs::path& target, const std
 }
 
 bool holds_only_results(const fs::path& dir) {
-  const std::set<std::string> ours = result_file_names();
+  const std::set<std::string> ours = result_file_names(dir);
   std::error_code ec;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     if (!ours.count(it->path().filename().string()) || !it->is_regular_file()) return false;
@@ -384,13 +406,12 @@ void write_results(const Results& results, const std::string& outdir) {
       summary.buffer() = results_summary_json(results);
       summary.close();
     }
-    for (Face f : k_all_faces) {
-      const FaceResult& fr = results.face(f);
+    for (const FaceResult& fr : results.faces) {
       const std::size_t n = fr.grid.texel_count();
-      if (fr.direct_lux.size() != n || fr.indirect_lux.size() != n)
-        throw WriteFailure("internal error: " + std::string(face_name(f)) + " holds " +
-                           std::to_string(fr.direct_lux.size()) + " values for " + std::to_string(n) + " texels");
-      const std::string name(face_name(f));
+      const std::string& name = fr.grid.name;
+      if (fr.direct_lux.size() != n || fr.indirect_lux.size() != n || (!fr.whole() && fr.cell_area_m2.size() != n))
+        throw WriteFailure("internal error: " + name + " holds " + std::to_string(fr.direct_lux.size()) + " values for " +
+                           std::to_string(n) + " texels");
       write_face_csv(fr, add(name + ".csv"));
       write_face_exr(fr, add(name + ".exr"));
       write_face_png(fr, scale, add(name + ".png"));

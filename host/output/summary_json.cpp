@@ -37,14 +37,18 @@ nlohmann::ordered_json summary_object(const Results& r, const ColorScale& scale)
                     {"nv", w.nv}};
 
   json faces = json::object();
-  for (Face f : k_all_faces) {
-    const FaceResult& x = r.face(f);
-    faces[std::string(face_name(f))] = {{"mean_lux", x.mean_lux}, {"min_lux", x.min_lux},
-                                        {"max_lux", x.max_lux},   {"nu", x.grid.nu},
-                                        {"nv", x.grid.nv},        {"area_m2", x.grid.area_m2()},
-                                        {"direct_flux_lm", x.direct_flux_lm}};
+  for (const FaceResult& x : r.faces) {
+    // A face whose cells are all whole has its grid's area and every cell present.
+    const double area = x.whole() ? x.grid.area_m2() : x.area_m2;
+    const std::size_t cells = x.whole() ? x.grid.texel_count() : x.cells;
+    faces[x.grid.name] = {{"mean_lux", x.mean_lux}, {"min_lux", x.min_lux}, {"max_lux", x.max_lux},
+                          {"nu", x.grid.nu},        {"nv", x.grid.nv},      {"cells", cells},
+                          {"area_m2", area},        {"direct_flux_lm", x.direct_flux_lm}};
   }
   j["faces"] = faces;
+  json obstacles = json::object();
+  for (const auto& [name, face_names] : r.obstacles) obstacles[name] = face_names;
+  j["obstacles"] = obstacles;
   json items = json::array();
   for (const LuminaireItem& l : r.luminaire_items) {
     items.push_back({{"photometry", l.photometry},

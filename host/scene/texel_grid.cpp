@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace luxgrid {
 namespace {
@@ -16,6 +17,7 @@ int cells(double extent, double texel_size) {
 FaceGrid grid(Face f, Vec3 origin, Vec3 u, double a, Vec3 v, double b, Vec3 normal, double t) {
   FaceGrid g;
   g.face = f;
+  g.name = std::string(face_name(f));
   g.origin = origin;
   g.u_axis = u;
   g.v_axis = v;

@@ -12,6 +12,9 @@
 #include <array>
 #include <cstddef>
 #include <map>
+#include <stdexcept>
+#include <string_view>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -19,7 +22,8 @@ namespace luxgrid {
 
 /// The texel grid of one face (contract: "Texel grid of a face", "Axes of the grids").
 struct FaceGrid {
-  Face face = Face::floor;
+  Face face = Face::floor;  ///< for the box room's seven faces; a face of another room keeps the default
+  std::string name;         ///< the contract's name: "floor", "wall_x0", "wall_3", "desk-1.top", ...
   int nu = 1;
   int nv = 1;
   Vec3 origin{0, 0, 0};  ///< room coordinates of the cell corner at (u, v) = (0, 0)
@@ -40,13 +44,24 @@ struct FaceGrid {
 std::array<FaceGrid, k_face_count> make_face_grids(const Room& room, double workplane_height, double texel_size);
 
 /// Per-texel values of one face, v-major (index iv * nu + iu), in lux (maintained).
+/// A face of a room of any shape may have partial and absent cells (contract, "Rooms of any
+/// shape, and obstacles"): `cell_area_m2` then holds each cell's area on the face (0: absent)
+/// and `centroid_uv` the centroid of that part in the face's (u, v) metres. Both are empty
+/// when every cell is whole (the box room).
 struct FaceResult {
   FaceGrid grid;
   std::vector<float> direct_lux;
   std::vector<float> indirect_lux;
-  double mean_lux = 0.0, min_lux = 0.0, max_lux = 0.0;  ///< of the total (direct + indirect)
+  std::vector<double> cell_area_m2;
+  std::vector<Vec2> centroid_uv;
+  double mean_lux = 0.0, min_lux = 0.0, max_lux = 0.0;  ///< of the total (direct + indirect), area-weighted over present cells
   double direct_flux_lm = 0.0;                           ///< sum over texels of direct E * cell area
+  double area_m2 = 0.0;                                  ///< of the present cells
+  std::size_t cells = 0;                                 ///< present cells
   float total_lux(std::size_t i) const { return direct_lux[i] + indirect_lux[i]; }
+  bool whole() const { return cell_area_m2.empty(); }
+  bool present(std::size_t i) const { return cell_area_m2.empty() || cell_area_m2[i] > 0.0; }
+  double area_of(std::size_t i) const { return cell_area_m2.empty() ? grid.cell_area_m2() : cell_area_m2[i]; }
 };
 
 /// Basic Method figures of one surface (contract: summary.json "surfaces").
@@ -118,7 +133,11 @@ struct Results {
   std::string indirect_mode;         ///< "basic", "radiosity" or "none"
   double maintenance_factor = 1.0;
   std::array<SurfaceResult, k_surface_count> surfaces{};
-  std::array<FaceResult, k_face_count> faces{};  ///< Face order, workplane last
+  /// Every face: the box room's seven in Face order (workplane last); a room of any shape's in
+  /// scene_faces() order (floor, ceiling, walls, workplane, then the obstacles' faces).
+  std::vector<FaceResult> faces;
+  /// Each obstacle's name with the names of its faces (summary.json "obstacles").
+  std::vector<std::pair<std::string, std::vector<std::string>>> obstacles;
   WorkplaneMetrics workplane;
   std::vector<SensorResult> sensors;
   int luminaire_count = 0;
@@ -132,7 +151,18 @@ struct Results {
   std::vector<std::string> warnings;
   StageTimings timing;
 
-  const FaceResult& face(Face f) const { return faces[static_cast<std::size_t>(f)]; }
+  /// The face of that name, or null.
+  const FaceResult* find_face(std::string_view name) const {
+    for (const FaceResult& f : faces)
+      if (f.grid.name == name) return &f;
+    return nullptr;
+  }
+  /// A face the room has by this name (floor, ceiling and workplane in every room; the wall_x0 ..
+  /// wall_y1 of the box room); throws std::out_of_range when absent.
+  const FaceResult& face(Face f) const {
+    if (const FaceResult* r = find_face(face_name(f))) return *r;
+    throw std::out_of_range("no face " + std::string(face_name(f)));
+  }
   const SurfaceResult& surface(Surface s) const { return surfaces[static_cast<std::size_t>(s)]; }
 };
 

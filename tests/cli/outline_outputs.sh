@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# A room of any shape with obstacles end to end (contract: "Rooms of any shape, and
+# obstacles"): `luxgrid compute --direct-only` on the bundled L-shaped office writes every face
+# (room and obstacles) with its CSV, EXR and PNG; summary.json lists faces and obstacles; the
+# direct flux over every face equals the luminaires' lumens; CSV rows are the present cells;
+# the radiosity mode (the default for such rooms) is refused
+# with exit status 1 and nothing written, until it accounts for occlusion.
+# Usage: outline_outputs.sh <luxgrid-binary> <source-dir> <work-dir>
+set -euo pipefail
+lg=$1 src=$2 work=$3
+rm -rf "$work" && mkdir -p "$work"
+"$lg" compute "$src/examples/l-office.json" -o "$work/out" --direct-only --quiet > "$work/stdout.txt"
+grep -q "obstacle desk-1           top: mean" "$work/stdout.txt"
+for face in floor ceiling wall_0 wall_1 wall_2 wall_3 wall_4 wall_5 workplane desk-1.top desk-1.side_0 cabinet.top; do
+  for ext in csv exr png; do test -s "$work/out/$face.$ext"; done
+done
+test ! -e "$work/out/desk-1.bottom.csv"   # on the floor
+test ! -e "$work/out/cabinet.side_2.csv"  # against wall_2 (y = 4)
+python3 - "$work" <<'PY'
+import csv, json, sys, os, math
+work = sys.argv[1]
+s = json.load(open(os.path.join(work, "out", "summary.json")))
+faces = s["faces"]
+assert s["indirect"] == "none"
+assert set(s["obstacles"]) == {"desk-1", "desk-2", "desk-3", "desk-4", "cabinet"}, s["obstacles"]
+assert s["obstacles"]["cabinet"] == ["cabinet.top", "cabinet.side_0", "cabinet.side_1", "cabinet.side_3"]
+for name in s["obstacles"]["desk-1"]:
+    assert name in faces, name
+# The L: 8 x 4 plus 4 x 3 = 44 m2 of floor on a 80 x 70 bounding grid at 0.1 m; the working plane
+# at 0.75 m loses the cabinet's 1.2 x 0.6 m cross-section (the desks' tops are level with it).
+assert faces["floor"]["nu"] == 80 and faces["floor"]["nv"] == 70 and faces["floor"]["cells"] == 4400
+assert abs(faces["floor"]["area_m2"] - 44) < 1e-9 and abs(faces["workplane"]["area_m2"] - 43.28) < 1e-9
+# Every lumen lands on one face, room or obstacle (the working plane is a measuring plane).
+mf = s["maintenance_factor"]
+lm = s["luminaires"]["luminaire_lumens"]
+total = sum(v["direct_flux_lm"] for k, v in faces.items() if k != "workplane")
+assert abs(total / (mf * lm) - 1) < 1e-3, (total, mf * lm)
+# CSV rows: the present cells only.
+with open(os.path.join(work, "out", "workplane.csv")) as f:
+    rows = list(csv.reader(f))
+assert rows[0] == ["x", "y", "z", "direct_lux", "indirect_lux", "lux"]
+assert len(rows) - 1 == faces["workplane"]["cells"], (len(rows) - 1, faces["workplane"]["cells"])
+for r in rows[1:]:
+    x, y = float(r[0]), float(r[1])
+    assert not (x > 4 and y > 4), r                     # nothing from the notch
+    assert not (5.9 < x < 7.1 and 3.4 < y < 4.0), r     # nor from inside the cabinet
+PY
+# The radiosity mode (the default here) is refused, exit 1, one line, nothing written.
+set +e
+"$lg" compute "$src/examples/l-office.json" -o "$work/radiosity" > /dev/null 2> "$work/radiosity.err"
+rc=$?
+set -e
+test "$rc" -eq 1
+test "$(wc -l < "$work/radiosity.err")" -eq 1
+grep -q "^luxgrid: error: l-office: the radiosity mode does not compute rooms with an outline or obstacles yet" "$work/radiosity.err"
+test ! -e "$work/radiosity"
+echo "outline outputs: ok"
