@@ -223,4 +223,13 @@ typedef struct {
  * edge (a set of measure zero) does not cast a shadow. */
 #define LG_OCCLUSION_EPS 1.0e-4f
 
+/* A patch of the radiosity mode in a room of any shape (kernels/radiosity.cl): the rectangle
+ * corner + s u + t v, s, t in [0, 1]. */
+typedef struct {
+  lg_float4 corner; /* xyz; w: the area of the patch's part on its face (m^2) */
+  lg_float4 u;      /* edge along the face's u; w: 0 */
+  lg_float4 v;      /* edge along v; w: the part's share of the rectangle (1 for a whole patch) */
+  lg_float4 normal; /* unit normal: into the room, out of a box */
+} lg_any_patch;
+
 #endif

@@ -67,21 +67,9 @@ inline float lg_rad_perpendicular(float x0, float x1, float y0, float y1, float 
   return sum / (2.0f * LG_RAD_PI);
 }
 
-/* Differential area at p (unit normal n) to the rectangle of patch q (Lambert's formula, the
- * rectangle clipped to the half-space in front of the element). */
-inline float lg_rad_point_to_patch(float3 p, float3 n, const lg_rad_patch q) {
-  const int a = q.axis, iu = (a + 1) % 3, iv = (a + 2) % 3;
-  float3 c[4];
-  /* corners in order around the rectangle: (u_lo,v_lo) (u_hi,v_lo) (u_hi,v_hi) (u_lo,v_hi) */
-  for (int k = 0; k < 4; ++k) {
-    const int uh = (k == 1 || k == 2), vh = (k >= 2);
-    float3 r = q.lo.xyz;
-    const float uu = lg_rad_comp(uh ? q.hi : q.lo, iu);
-    const float vv = lg_rad_comp(vh ? q.hi : q.lo, iv);
-    if (iu == 0) r.x = uu; else if (iu == 1) r.y = uu; else r.z = uu;
-    if (iv == 0) r.x = vv; else if (iv == 1) r.y = vv; else r.z = vv;
-    c[k] = r - p;
-  }
+/* Lambert's formula for the differential area at p (unit normal n) to a convex quad given by its
+ * corners relative to p, in order, clipped to the half-space in front of the element. */
+inline float lg_rad_point_to_corners(float3 n, const float3 c[4]) {
   float3 poly[8];
   int m = 0;
   for (int k = 0; k < 4; ++k) {
@@ -103,6 +91,24 @@ inline float lg_rad_point_to_patch(float3 p, float3 n, const lg_rad_patch q) {
     sum += lg_atan2(cl, dot(s, e)) * dot(n, cr) / cl;
   }
   return fabs(sum) / (2.0f * LG_RAD_PI);
+}
+
+/* Differential area at p (unit normal n) to the rectangle of patch q (Lambert's formula, the
+ * rectangle clipped to the half-space in front of the element). */
+inline float lg_rad_point_to_patch(float3 p, float3 n, const lg_rad_patch q) {
+  const int a = q.axis, iu = (a + 1) % 3, iv = (a + 2) % 3;
+  float3 c[4];
+  /* corners in order around the rectangle: (u_lo,v_lo) (u_hi,v_lo) (u_hi,v_hi) (u_lo,v_hi) */
+  for (int k = 0; k < 4; ++k) {
+    const int uh = (k == 1 || k == 2), vh = (k >= 2);
+    float3 r = q.lo.xyz;
+    const float uu = lg_rad_comp(uh ? q.hi : q.lo, iu);
+    const float vv = lg_rad_comp(vh ? q.hi : q.lo, iv);
+    if (iu == 0) r.x = uu; else if (iu == 1) r.y = uu; else r.z = uu;
+    if (iv == 0) r.x = vv; else if (iv == 1) r.y = vv; else r.z = vv;
+    c[k] = r - p;
+  }
+  return lg_rad_point_to_corners(n, c);
 }
 
 inline float3 lg_rad_normal(const lg_rad_patch p) {
@@ -262,3 +268,68 @@ __kernel void lg_rad_gather_operator(__global const lg_rad_point* points, const 
   }
   KT[(size_t)j * (size_t)n_points + (size_t)p] = f;
 }
+
+/* Rooms of any shape and obstacles (docs/geometry.md, "Radiosity with occlusion"): patches are
+ * rectangles of any orientation (lg_any_patch); a point sees a patch through the occluders when
+ * the segment to the patch's centre is not blocked (kernels/occlusion.h). */
+#ifdef LG_VISIBILITY
+#define LG_ANY_OCC_PARAMS                                                                                              \
+  const lg_occlusion occ, __global const lg_box *boxes, __global const lg_wall *walls, __global const int *cell_start, \
+      __global const int *cell_items
+
+/* F from the point p (normal n) to patch q, times the part of q's rectangle on its face, and
+ * 0 when q's centre is hidden from p. */
+inline float lg_any_point_to_patch(float3 p, float3 n, const lg_any_patch q, LG_ANY_OCC_PARAMS) {
+  const float3 c0 = q.corner.xyz - p;
+  /* A point in the patch's own plane (the working plane level with a desk top) sees none of it:
+   * Lambert's formula would count the whole hemisphere for a point inside the rectangle. */
+  if (fabs(dot(q.normal.xyz, c0)) < 1e-5f) return 0.0f;
+  const float3 c[4] = {c0, c0 + q.u.xyz, c0 + q.u.xyz + q.v.xyz, c0 + q.v.xyz};
+  float f = lg_rad_point_to_corners(n, c);
+  if (f <= 0.0f) return 0.0f;
+  const float3 centre = q.corner.xyz + 0.5f * (q.u.xyz + q.v.xyz);
+  if (lg_segment_blocked(p, centre, occ, boxes, walls, cell_start, cell_items)) return 0.0f;
+  return f * q.v.w; /* v.w: the part's share of the rectangle */
+}
+
+/* G_ij = A_i F_ij for i < j, mirrored: Gauss-Legendre points on patch i (2 x 2, or 4 x 4 when
+ * the patches are within 1.5 sizes of each other), each with Lambert's exact F to patch j and
+ * the visibility of j's centre; times the part of i's rectangle on its face. */
+__kernel void lg_rad_exchange_any(__global const lg_any_patch* P, const int n, LG_ANY_OCC_PARAMS, __global float* G) {
+  const int i = (int)get_global_id(0), j = (int)get_global_id(1);
+  if (i >= n || j >= n || j <= i) return;
+  const lg_any_patch a = P[i], b = P[j];
+  const float3 ca = a.corner.xyz + 0.5f * (a.u.xyz + a.v.xyz), cb = b.corner.xyz + 0.5f * (b.u.xyz + b.v.xyz);
+  const float3 d = cb - ca;
+  float value = 0.0f;
+  if (dot(d, a.normal.xyz) > 1e-6f && -dot(d, b.normal.xyz) > 1e-6f) {
+    const float size = fmax(fmax(length(a.u.xyz), length(a.v.xyz)), fmax(length(b.u.xyz), length(b.v.xyz)));
+    const bool near = dot(d, d) < 2.25f * size * size;
+    const float x2[2] = {0.2113248654f, 0.7886751346f};
+    const float w2[2] = {0.5f, 0.5f};
+    const float x4[4] = {0.0694318442f, 0.3300094782f, 0.6699905218f, 0.9305681558f};
+    const float w4[4] = {0.1739274226f, 0.3260725774f, 0.3260725774f, 0.1739274226f};
+    const int m = near ? 4 : 2;
+    float sum = 0.0f;
+    for (int s = 0; s < m; ++s)
+      for (int t = 0; t < m; ++t) {
+        const float xs = near ? x4[s] : x2[s], xt = near ? x4[t] : x2[t];
+        const float w = (near ? w4[s] : w2[s]) * (near ? w4[t] : w2[t]);
+        const float3 x = a.corner.xyz + xs * a.u.xyz + xt * a.v.xyz;
+        sum += w * lg_any_point_to_patch(x, a.normal.xyz, b, occ, boxes, walls, cell_start, cell_items);
+      }
+    value = sum * a.corner.w; /* corner.w: the area of i's part on its face */
+  }
+  G[(size_t)i * (size_t)n + (size_t)j] = value;
+  G[(size_t)j * (size_t)n + (size_t)i] = value;
+}
+
+/* K (column-major, m points x n patches): F from each point to each patch, with visibility. */
+__kernel void lg_rad_gather_any(__global const float4* position, __global const float4* normal, const int m,
+                                __global const lg_any_patch* P, const int n, LG_ANY_OCC_PARAMS, __global float* K) {
+  const int p = (int)get_global_id(0), j = (int)get_global_id(1);
+  if (p >= m || j >= n) return;
+  K[(size_t)j * (size_t)m + (size_t)p] =
+      lg_any_point_to_patch(position[p].xyz, normal[p].xyz, P[j], occ, boxes, walls, cell_start, cell_items);
+}
+#endif

@@ -301,7 +301,7 @@ TEST(Geometry, TexelBudgetCountsEveryFace) {
   EXPECT_EQ(texel_count_of(scene_face_extents(s), 0.1), room + 128 + 8 * 48);
 }
 
-TEST(Geometry, EngineRefusesTheBasicMethodAndRadiosityForAnL) {
+TEST(Geometry, EngineRefusesTheBasicMethodForAnL) {
   Scene s = scene_over(k_l_ccw, 0.25);
   s.name = "l-room";
   s.reflectance.ceiling = 0.7;
@@ -314,7 +314,7 @@ TEST(Geometry, EngineRefusesTheBasicMethodAndRadiosityForAnL) {
   l.photometry = std::make_shared<const Photometry>(photometry_from_table({0.0}, {0.0, 90.0, 180.0}, {cd, cd, cd}, "iso"));
   l.position = {2.0, 2.0, 2.5};
   s.luminaires.push_back(l);
-  // Both refusals come before any OpenCL device is asked for.
+  // The refusal comes before any OpenCL device is asked for.
   EngineOptions basic;
   basic.indirect = IndirectMode::basic;
   try {
@@ -323,13 +323,6 @@ TEST(Geometry, EngineRefusesTheBasicMethodAndRadiosityForAnL) {
   } catch (const Error& e) {
     EXPECT_EQ(e.exit_code(), 2) << e.what();
     EXPECT_EQ(std::string(e.what()).rfind("l-room: /indirect: ", 0), 0u) << e.what();
-  }
-  try {
-    Engine e(s);
-    FAIL() << "an L-shaped room was computed in radiosity mode without its occlusion";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.exit_code(), 1) << e.what();
-    EXPECT_NE(std::string(e.what()).find("--direct-only"), std::string::npos) << e.what();
   }
 }
 

@@ -240,18 +240,24 @@ TEST_F(OccludedDirect, SensorsTestTheSameVisibility) {
   EXPECT_EQ(r.sensors[2].direct_lux, 0.0);
 }
 
-TEST_F(OccludedDirect, TheRadiosityModeIsRefusedUntilItAccountsForOcclusion) {
+// Radiosity is such a room's default mode; a patch size that would exceed the budget over the
+// room's and the obstacles' faces is refused before anything is allocated.
+TEST_F(OccludedDirect, RadiosityIsTheDefaultAndItsPatchBudgetCountsEveryFace) {
   Scene s = base_scene(Room({{0, 0}, {8, 0}, {8, 4}, {4, 4}, {4, 7}, {0, 7}}, 3.0), 0.2);
   add_luminaire(s, isotropic(1000.0), {2.0, 2.0, 2.5});
+  s.patch_size = 0.4;
+  EXPECT_EQ(Engine(s).indirect_mode(), "radiosity");
+  s.texel_size = 0.05;  // patches are whole texels: at 5 cm the 44 m2 of floor alone are 17 600 patches
+  s.patch_size = 0.05;
   try {
     Engine e(s);
-    FAIL() << "radiosity was accepted";
+    FAIL() << "the patch budget was not checked";
   } catch (const Error& e) {
-    EXPECT_EQ(e.exit_code(), 1);
-    EXPECT_NE(std::string(e.what()).find("--direct-only"), std::string::npos) << e.what();
+    EXPECT_EQ(e.exit_code(), 2);
+    EXPECT_EQ(std::string(e.what()).rfind("occluded: /patch_size: 0.05 m gives ", 0), 0u) << e.what();
+    EXPECT_NE(std::string(e.what()).find("use patch_size >= "), std::string::npos) << e.what();
   }
 }
-
 
 // The files of a face with absent cells: its EXR holds NaN there (contract), its CSV lists the
 // present cells only, at the centroids of their parts.

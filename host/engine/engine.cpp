@@ -17,6 +17,7 @@
 #include "host/indirect/basic_method.hpp"
 #include "host/indirect/indirect_solver.hpp"
 #include "host/indirect/radiosity.hpp"
+#include "host/indirect/radiosity_any.hpp"
 #include "host/scene/wall_bands.hpp"
 
 namespace luxgrid {
@@ -51,6 +52,26 @@ void check_patch_budget(const Scene& scene, double workplane_height, double lumi
                    " (its matrices grow with the square); use patch_size >= " + buf);
 }
 
+// The same for a room of any shape: its faces (room and obstacles) cut into patches.
+void check_any_patch_budget(const Scene& scene) {
+  const std::vector<SceneFace> faces = scene_faces(scene);
+  Scene probe = scene;
+  const auto count = [&](double p) {
+    probe.patch_size = p;
+    return detail::requested_any_patch_count(probe, faces);
+  };
+  const long long n = count(scene.patch_size);
+  if (n <= detail::k_max_radiosity_patches) return;
+  double suggestion = scene.patch_size;
+  while (count(suggestion) > detail::k_max_radiosity_patches && suggestion < 2.0) suggestion *= 1.05;
+  char given[32], buf[32];
+  std::snprintf(given, sizeof given, "%g", scene.patch_size);
+  std::snprintf(buf, sizeof buf, "%.3g", suggestion);
+  throw InputError(scene.name + ": /patch_size: " + given + " m gives " + std::to_string(n) +
+                   " patches over the room's and the obstacles' faces; the radiosity mode handles at most " +
+                   std::to_string(detail::k_max_radiosity_patches) + " (its matrices grow with the square); use patch_size >= " + buf);
+}
+
 // The indirect mode an engine runs (none: direct only); the options override the scene.
 std::optional<IndirectMode> effective_mode(const Scene& scene, const EngineOptions& options) {
   if (options.direct_only) return std::nullopt;
@@ -66,12 +87,7 @@ Scene validated(Scene scene, const EngineOptions& options) {
     if (mode == IndirectMode::basic)
       throw InputError(scene.name + ": /indirect: --indirect basic: the CIE Basic Method assumes an empty rectangular "
                                     "room; a room with an outline or obstacles is computed in radiosity mode");
-    // The direct stage computes such rooms with occlusion; the radiosity exchange between
-    // faces of any orientation, with visibility, is still to come (docs/geometry.md, "Status").
-    // Refuse rather than compute the interreflections of an empty box in its place.
-    if (mode)
-      throw RuntimeError(scene.name + ": the radiosity mode does not compute rooms with an outline or obstacles yet; "
-                                      "compute their direct light with --direct-only (docs/geometry.md)");
+    if (mode) check_any_patch_budget(scene);
     return scene;
   }
   if (effective_mode(scene, options) == IndirectMode::radiosity) {
@@ -93,6 +109,7 @@ struct Engine::Impl {
   std::vector<SceneFace> general_faces;
   std::vector<FaceGrid> general_grids;
   std::vector<std::vector<CellPart>> general_parts;
+  std::unique_ptr<detail::AnyRadiosity> any_radiosity;  // radiosity in such a room
   detail::WallBands bands;
   std::vector<const Photometry*> distributions;  // unique, atlas order
   std::vector<int> luminaire_lid;                // per luminaire
@@ -168,8 +185,17 @@ struct Engine::Impl {
         }
         general_parts.push_back(std::move(parts));
       }
-      direct = std::make_unique<detail::DirectEngine>(runtime, detail::make_occluded_geometry(scene, general_faces),
-                                                       distributions, entries);
+      detail::OccludedGeometry geometry = detail::make_occluded_geometry(scene, general_faces);
+      if (effective_mode(scene, options)) {
+        std::vector<std::vector<double>> areas;
+        for (const auto& parts : general_parts) {
+          std::vector<double> a;
+          for (const CellPart& c : parts) a.push_back(c.area_m2);
+          areas.push_back(std::move(a));
+        }
+        any_radiosity = std::make_unique<detail::AnyRadiosity>(runtime, scene, general_faces, areas, geometry.occluders);
+      }
+      direct = std::make_unique<detail::DirectEngine>(runtime, std::move(geometry), distributions, entries);
     } else {
       direct = std::make_unique<detail::DirectEngine>(runtime, grids, bands.workplane_height, bands.luminaire_plane_height,
                                                        distributions, entries);
@@ -268,12 +294,15 @@ struct Engine::Impl {
   Results compute_general() {
     const auto t0 = Clock::now();
     Results res;
-    res.indirect_mode = "none";
+    res.indirect_mode = any_radiosity ? "radiosity" : "none";
     fill_header(res);
     direct->run(last_run, true);
     const double mf = scene.maintenance_factor;
+    detail::AnyRadiosityRun rad;
+    if (any_radiosity) any_radiosity->run(last_run.direct_lux, rad);
     std::size_t first = 0;
-    double wall_frieze = 0, wall_band = 0, frieze_flux = 0, walls_flux = 0;
+    double wall_frieze = 0, wall_band = 0;
+    double frieze_flux[2] = {0, 0}, walls_flux[2] = {0, 0};  // direct, total (maintained)
     for (std::size_t f = 0; f < general_faces.size(); ++f) {
       const SceneFace& sf = general_faces[f];
       const std::vector<CellPart>& parts = general_parts[f];
@@ -282,6 +311,8 @@ struct Engine::Impl {
       const std::size_t n = fr.grid.texel_count();
       fr.direct_lux.resize(n);
       fr.indirect_lux.assign(n, 0.0f);
+      if (any_radiosity)
+        for (std::size_t i = 0; i < n; ++i) fr.indirect_lux[i] = static_cast<float>(mf) * rad.indirect_lux[first + i];
       if (!parts.empty()) {
         fr.cell_area_m2.resize(n);
         fr.centroid_uv.resize(n);
@@ -290,7 +321,7 @@ struct Engine::Impl {
           fr.centroid_uv[i] = parts[i].centroid_uv;
         }
       }
-      double sum = 0, area = 0, mn = std::numeric_limits<double>::infinity(), mx = 0;
+      double sum = 0, direct_sum = 0, area = 0, mn = std::numeric_limits<double>::infinity(), mx = 0;
       for (std::size_t i = 0; i < n; ++i) {
         const float e = static_cast<float>(mf) * last_run.direct_lux[first + i];
         fr.direct_lux[i] = e;
@@ -300,17 +331,21 @@ struct Engine::Impl {
           continue;
         }
         const double a = fr.area_of(i);
-        sum += e * a;
+        const double total = static_cast<double>(e) + fr.indirect_lux[i];
+        sum += total * a;
+        direct_sum += e * a;
         area += a;
         ++fr.cells;
-        mn = std::min(mn, static_cast<double>(e));
-        mx = std::max(mx, static_cast<double>(e));
+        mn = std::min(mn, total);
+        mx = std::max(mx, total);
         if (sf.kind == FaceKind::wall) {
           // The Basic Method bands of the room's walls (summary.json "surfaces"), by the
           // fraction of the row in each band.
           const double z0 = sf.origin[2] + static_cast<double>(i / static_cast<std::size_t>(sf.nu)) * sf.dv;
-          frieze_flux += e * a * bands.frieze_length(z0, z0 + sf.dv) / sf.dv;
-          walls_flux += e * a * bands.walls_length(z0, z0 + sf.dv) / sf.dv;
+          frieze_flux[0] += e * a * bands.frieze_length(z0, z0 + sf.dv) / sf.dv;
+          walls_flux[0] += e * a * bands.walls_length(z0, z0 + sf.dv) / sf.dv;
+          frieze_flux[1] += total * a * bands.frieze_length(z0, z0 + sf.dv) / sf.dv;
+          walls_flux[1] += total * a * bands.walls_length(z0, z0 + sf.dv) / sf.dv;
         }
       }
       if (sf.kind == FaceKind::wall) {
@@ -318,7 +353,7 @@ struct Engine::Impl {
         wall_band += sf.size_u * bands.walls_length(0.0, sf.size_v);
       }
       fr.area_m2 = area;
-      fr.direct_flux_lm = sum;
+      fr.direct_flux_lm = direct_sum;
       fr.mean_lux = area > 0 ? sum / area : 0.0;
       fr.min_lux = fr.cells > 0 ? mn : 0.0;
       fr.max_lux = mx;
@@ -337,25 +372,43 @@ struct Engine::Impl {
       all.push_back(it != res.obstacles.end() ? *it : std::make_pair(o.name, std::vector<std::string>{}));
     }
     res.obstacles = std::move(all);
-    const auto band = [&](Surface s, double area_m2, double flux) {
+    const auto band = [&](Surface s, double area_m2, double direct_flux, double total_flux) {
       SurfaceResult& x = res.surfaces[static_cast<std::size_t>(s)];
       x.area_m2 = area_m2;
       if (area_m2 <= 0) return;
-      x.direct_flux_lm = x.total_flux_lm = flux;
-      x.direct_lux = x.mean_lux = flux / area_m2;
+      x.direct_flux_lm = direct_flux;
+      x.total_flux_lm = total_flux;
+      x.direct_lux = direct_flux / area_m2;
+      x.mean_lux = total_flux / area_m2;
+      x.indirect_lux = x.mean_lux - x.direct_lux;
     };
     const FaceResult& ceiling = res.face(Face::ceiling);
     const FaceResult& wp = res.face(Face::workplane);
-    band(Surface::ceiling, ceiling.area_m2, ceiling.direct_flux_lm);
-    band(Surface::frieze, wall_frieze, frieze_flux);
-    band(Surface::walls, wall_band, walls_flux);
-    band(Surface::workplane, wp.area_m2, wp.direct_flux_lm);
+    band(Surface::ceiling, ceiling.area_m2, ceiling.direct_flux_lm, ceiling.mean_lux * ceiling.area_m2);
+    band(Surface::frieze, wall_frieze, frieze_flux[0], frieze_flux[1]);
+    band(Surface::walls, wall_band, walls_flux[0], walls_flux[1]);
+    band(Surface::workplane, wp.area_m2, wp.direct_flux_lm, wp.mean_lux * wp.area_m2);
     fill_workplane_metrics(res);
-    res.utilance = res.luminaire_lumens > 0 ? wp.direct_flux_lm / mf / res.luminaire_lumens : 0.0;
-    fill_sensors(res, std::vector<double>(scene.sensors.size(), 0.0));
+    // Utilance: a ratio of initial fluxes (CIE 52), so without the maintenance factor.
+    res.utilance = res.luminaire_lumens > 0 ? wp.mean_lux * wp.area_m2 / mf / res.luminaire_lumens : 0.0;
+    std::vector<double> sensor_indirect(scene.sensors.size(), 0.0);
+    if (any_radiosity)
+      for (std::size_t i = 0; i < sensor_indirect.size(); ++i) sensor_indirect[i] = mf * rad.sensor_indirect_lux[i];
+    fill_sensors(res, sensor_indirect);
     res.solver = SolverReport{};
+    if (any_radiosity) {
+      res.solver.method = "radiosity-pcg";
+      res.solver.iterations = rad.solve.iterations;
+      res.solver.relative_residual = rad.solve.relative_residual;
+      res.solver.tolerance = detail::k_radiosity_solve_tolerance;
+      res.solver.converged = rad.solve.relative_residual <= detail::k_radiosity_solve_tolerance;
+      res.solver.patches = any_radiosity->patch_count();
+    }
     res.warnings = runtime.warnings();
-    fill_timing(res, 0.0, 0.0, t0);
+    if (any_radiosity && !res.solver.converged)
+      res.warnings.push_back("the radiosity solve stopped at relative residual " + std::to_string(rad.solve.relative_residual) +
+                             " above its tolerance");
+    fill_timing(res, rad.solve.milliseconds, rad.gather_ms, t0);
     return res;
   }
 
@@ -489,7 +542,10 @@ Engine& Engine::operator=(Engine&&) noexcept = default;
 
 const Scene& Engine::scene() const { return impl_->scene; }
 std::string Engine::device_name() const { return impl_->runtime.display_name(); }
-std::string Engine::indirect_mode() const { return impl_->indirect ? impl_->indirect->mode() : "none"; }
+std::string Engine::indirect_mode() const {
+  if (impl_->indirect) return impl_->indirect->mode();
+  return impl_->any_radiosity ? "radiosity" : "none";
+}
 std::size_t Engine::texel_count() const { return impl_->direct->texel_count(); }
 KernelBuildInfo Engine::kernel_build() const {
   const auto& r = impl_->direct->build_report();

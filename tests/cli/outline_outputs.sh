@@ -3,8 +3,7 @@
 # obstacles"): `luxgrid compute --direct-only` on the bundled L-shaped office writes every face
 # (room and obstacles) with its CSV, EXR and PNG; summary.json lists faces and obstacles; the
 # direct flux over every face equals the luminaires' lumens; CSV rows are the present cells;
-# the radiosity mode (the default for such rooms) is refused
-# with exit status 1 and nothing written, until it accounts for occlusion.
+# and the radiosity mode (the default for such rooms) runs.
 # Usage: outline_outputs.sh <luxgrid-binary> <source-dir> <work-dir>
 set -euo pipefail
 lg=$1 src=$2 work=$3
@@ -45,13 +44,17 @@ for r in rows[1:]:
     assert not (x > 4 and y > 4), r                     # nothing from the notch
     assert not (5.9 < x < 7.1 and 3.4 < y < 4.0), r     # nor from inside the cabinet
 PY
-# The radiosity mode (the default here) is refused, exit 1, one line, nothing written.
-set +e
-"$lg" compute "$src/examples/l-office.json" -o "$work/radiosity" > /dev/null 2> "$work/radiosity.err"
-rc=$?
-set -e
-test "$rc" -eq 1
-test "$(wc -l < "$work/radiosity.err")" -eq 1
-grep -q "^luxgrid: error: l-office: the radiosity mode does not compute rooms with an outline or obstacles yet" "$work/radiosity.err"
-test ! -e "$work/radiosity"
+# The radiosity mode, the default for such a room: the solver's report, and the indirect light
+# in the texels (every face brighter than its direct light on average).
+"$lg" compute "$src/examples/l-office.json" -o "$work/radiosity" --quiet > "$work/radiosity.txt"
+grep -q "solver: radiosity-pcg, [0-9]* patches" "$work/radiosity.txt"
+python3 - "$work" <<'PY'
+import json, sys, os
+s = json.load(open(os.path.join(sys.argv[1], "radiosity", "summary.json")))
+assert s["indirect"] == "radiosity" and s["solver"]["method"] == "radiosity-pcg" and s["solver"]["converged"], s["solver"]
+assert s["radiosity"]["patches"] > 1000, s["radiosity"]
+for name in ("ceiling", "walls", "workplane"):
+    v = s["surfaces"][name]
+    assert v["indirect_lux"] > 0 and abs(v["mean_lux"] - v["direct_lux"] - v["indirect_lux"]) < 1e-6 * v["mean_lux"], (name, v)
+PY
 echo "outline outputs: ok"
