@@ -7,16 +7,14 @@
 #include <memory>
 
 #include "support/device_fixture.hpp"
+#include "support/isotropic.hpp"
 
 namespace luxgrid {
 namespace {
 
 constexpr double k_pi = 3.14159265358979323846;
 
-std::shared_ptr<const Photometry> isotropic_lm(double lumens) {
-  const double cd = lumens / (4 * k_pi);
-  return std::make_shared<const Photometry>(photometry_from_table({0.0}, {0.0, 90.0, 180.0}, {cd, cd, cd}, "isotropic"));
-}
+std::shared_ptr<const Photometry> isotropic_lm(double lumens) { return test::isotropic(lumens); }
 
 // CIE 171:2006 test case 5.8: an empty 4 m cube, an isotropic 10 000 lm point source at its
 // centre, every surface of reflectance rho, the working plane at the floor. Every surface then

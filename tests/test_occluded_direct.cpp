@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "support/device_fixture.hpp"
+#include "support/isotropic.hpp"
 #include "support/obstacle_box.hpp"
 #include "support/temp_dir.hpp"
 
@@ -63,10 +64,7 @@ std::vector<std::vector<Vec2>> outside_square(double x0, double x1, double y0, d
   return out;
 }
 
-std::shared_ptr<const Photometry> isotropic(double lumens) {
-  const double cd = lumens / (4 * k_pi);
-  return std::make_shared<const Photometry>(photometry_from_table({0.0}, {0.0, 90.0, 180.0}, {cd, cd, cd}, "isotropic"));
-}
+using test::isotropic;
 
 Scene base_scene(Room room, double texel) {
   Scene s;

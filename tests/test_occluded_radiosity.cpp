@@ -19,17 +19,14 @@
 #include "host/indirect/linear_solve.hpp"
 #include "host/indirect/radiosity_any.hpp"
 #include "support/device_fixture.hpp"
+#include "support/isotropic.hpp"
 #include "support/obstacle_box.hpp"
 
 namespace luxgrid {
 namespace {
 
-constexpr double k_pi = 3.14159265358979323846;
 
-std::shared_ptr<const Photometry> isotropic(double lumens) {
-  const double cd = lumens / (4 * k_pi);
-  return std::make_shared<const Photometry>(photometry_from_table({0.0}, {0.0, 90.0, 180.0}, {cd, cd, cd}, "isotropic"));
-}
+using test::isotropic;
 
 Scene uniform_scene(Room room, double rho) {
   Scene s;

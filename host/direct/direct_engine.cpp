@@ -49,28 +49,40 @@ std::string direct_program_options(bool luminaires_in_constant_memory, bool lid_
   return o;
 }
 
+namespace {
+
+/// One face's record in the flat slot space, its first slot aligned to LG_TEXEL_ALIGN after
+/// `first` (which moves past its texels). `region` goes to normal.w (the occlusion variant's
+/// region tests; 0 for the box room).
+lg_face face_record(const Vec3& origin, const Vec3& u, const Vec3& v, const Vec3& n, double du, double dv, int nu, int nv,
+                    bool wall, double workplane_height, double luminaire_plane_height, int region, cl_int& first) {
+  lg_face f{};
+  f.origin = to_float4(origin[0], origin[1], origin[2]);
+  f.u_axis = to_float4(u[0], u[1], u[2]);
+  f.v_axis = to_float4(v[0], v[1], v[2]);
+  f.normal = to_float4(n[0], n[1], n[2], region);
+  f.du = static_cast<cl_float>(du);
+  f.dv = static_cast<cl_float>(dv);
+  f.nu = nu;
+  f.nv = nv;
+  first = (first + LG_TEXEL_ALIGN - 1) / LG_TEXEL_ALIGN * LG_TEXEL_ALIGN;
+  f.first_texel = first;
+  f.is_wall = wall ? 1 : 0;
+  f.band_low_z = static_cast<cl_float>(workplane_height);
+  f.band_high_z = static_cast<cl_float>(luminaire_plane_height);
+  first += nu * nv;
+  return f;
+}
+
+}  // namespace
+
 std::vector<lg_face> make_face_table(const std::array<FaceGrid, k_face_count>& grids, double workplane_height,
                                      double luminaire_plane_height) {
   std::vector<lg_face> table;
   cl_int first = 0;
-  for (const FaceGrid& g : grids) {
-    lg_face f{};
-    f.origin = to_float4(g.origin[0], g.origin[1], g.origin[2]);
-    f.u_axis = to_float4(g.u_axis[0], g.u_axis[1], g.u_axis[2]);
-    f.v_axis = to_float4(g.v_axis[0], g.v_axis[1], g.v_axis[2]);
-    f.normal = to_float4(g.normal[0], g.normal[1], g.normal[2]);
-    f.du = static_cast<cl_float>(g.du);
-    f.dv = static_cast<cl_float>(g.dv);
-    f.nu = g.nu;
-    f.nv = g.nv;
-    first = (first + LG_TEXEL_ALIGN - 1) / LG_TEXEL_ALIGN * LG_TEXEL_ALIGN;
-    f.first_texel = first;
-    f.is_wall = is_wall(g.face) ? 1 : 0;
-    f.band_low_z = static_cast<cl_float>(workplane_height);
-    f.band_high_z = static_cast<cl_float>(luminaire_plane_height);
-    first += g.nu * g.nv;
-    table.push_back(f);
-  }
+  for (const FaceGrid& g : grids)
+    table.push_back(face_record(g.origin, g.u_axis, g.v_axis, g.normal, g.du, g.dv, g.nu, g.nv, is_wall(g.face),
+                                workplane_height, luminaire_plane_height, 0, first));
   return table;
 }
 
@@ -138,26 +150,14 @@ OccludedGeometry make_occluded_geometry(const Scene& scene, const std::vector<Sc
   const double luminaire_plane = scene.effective_luminaire_plane_height();
   cl_int first = 0;
   for (const SceneFace& f : faces) {
-    lg_face d{};
-    d.origin = to_float4(f.origin[0], f.origin[1], f.origin[2]);
-    d.u_axis = to_float4(f.u_axis[0], f.u_axis[1], f.u_axis[2]);
-    d.v_axis = to_float4(f.v_axis[0], f.v_axis[1], f.v_axis[2]);
     // normal.w: the region tests a sample point of a partial cell takes (kernels/direct.cl, lg_on_face).
-    d.normal = to_float4(f.normal[0], f.normal[1], f.normal[2], (f.region.empty() ? 0 : 1) + (f.holes.empty() ? 0 : 2));
-    d.du = static_cast<cl_float>(f.du);
-    d.dv = static_cast<cl_float>(f.dv);
-    d.nu = f.nu;
-    d.nv = f.nv;
-    first = (first + LG_TEXEL_ALIGN - 1) / LG_TEXEL_ALIGN * LG_TEXEL_ALIGN;
-    d.first_texel = first;
-    d.is_wall = f.kind == FaceKind::wall ? 1 : 0;
-    d.band_low_z = static_cast<cl_float>(scene.workplane_height);
-    d.band_high_z = static_cast<cl_float>(luminaire_plane);
-    g.cell_area.resize(static_cast<std::size_t>(first), 0.0f);
+    const int region = (f.region.empty() ? 0 : 1) + (f.holes.empty() ? 0 : 2);
+    const lg_face d = face_record(f.origin, f.u_axis, f.v_axis, f.normal, f.du, f.dv, f.nu, f.nv, f.kind == FaceKind::wall,
+                                  scene.workplane_height, luminaire_plane, region, first);
+    g.cell_area.resize(static_cast<std::size_t>(d.first_texel), 0.0f);
     for (int iv = 0; iv < f.nv; ++iv)
       for (int iu = 0; iu < f.nu; ++iu)
         g.cell_area.push_back(static_cast<float>(f.whole_rectangle() ? f.du * f.dv : cell_part(f, iu, iv).area_m2));
-    first += f.nu * f.nv;
     g.faces.push_back(d);
   }
   g.cell_area.resize(round_up(static_cast<std::size_t>(first), LG_TEXEL_ALIGN), 0.0f);
