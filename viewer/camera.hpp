@@ -198,12 +198,16 @@ class PlaneDrag {
   /// New position for the cursor ray, clamped to [margin, L - margin] x [margin, W - margin];
   /// nothing when the ray misses the plane (cursor above the horizon).
   std::optional<glm::dvec3> update(const Ray& ray, double room_length, double room_width, double margin_m) const {
+    return update(ray, 0.0, room_length, 0.0, room_width, margin_m);
+  }
+  /// The same within the floor plan [x0, x1] x [y0, y1].
+  std::optional<glm::dvec3> update(const Ray& ray, double x0, double x1, double y0, double y1, double margin_m) const {
     if (!active_) return std::nullopt;
     const auto t = intersect_plane(ray, glm::dvec3(0, 0, plane_z_), glm::dvec3(0, 0, 1));
     if (!t) return std::nullopt;
     glm::dvec3 p = ray.at(*t) + offset_;
-    p.x = std::clamp(p.x, margin_m, room_length - margin_m);
-    p.y = std::clamp(p.y, margin_m, room_width - margin_m);
+    p.x = std::clamp(p.x, x0 + margin_m, x1 - margin_m);
+    p.y = std::clamp(p.y, y0 + margin_m, y1 - margin_m);
     p.z = plane_z_;
     return p;
   }

@@ -48,8 +48,8 @@ MarkerRenderer::~MarkerRenderer() {
   glDeleteVertexArrays(1, &vao_);
 }
 
-void MarkerRenderer::draw(const std::vector<LuminaireMarker>& markers, std::optional<double> plane_z, double room_length,
-                          double room_width, const glm::mat4& view_projection) {
+void MarkerRenderer::draw(const std::vector<LuminaireMarker>& markers, std::optional<double> plane_z, const PlanBounds& b,
+                          const glm::mat4& view_projection) {
   vertices_.clear();
   // Triangles first: an octahedron per luminaire, each face shaded by a fixed light so that
   // its shape reads, orange when selected.
@@ -75,7 +75,7 @@ void MarkerRenderer::draw(const std::vector<LuminaireMarker>& markers, std::opti
     push(vertices_, m.position + k_c0_length_m * c0_direction(m.rotation_deg), glm::vec3(1.0f, 0.2f, 0.2f));
   }
   if (plane_z) {
-    const glm::dvec3 c[4] = {{0, 0, *plane_z}, {room_length, 0, *plane_z}, {room_length, room_width, *plane_z}, {0, room_width, *plane_z}};
+    const glm::dvec3 c[4] = {{b.x0, b.y0, *plane_z}, {b.x1, b.y0, *plane_z}, {b.x1, b.y1, *plane_z}, {b.x0, b.y1, *plane_z}};
     for (int k = 0; k < 4; ++k) {
       push(vertices_, c[k], glm::vec3(0.3f, 0.9f, 1.0f));
       push(vertices_, c[(k + 1) % 4], glm::vec3(0.3f, 0.9f, 1.0f));

@@ -3,6 +3,7 @@
 // axis (the aiming direction) and a short tick along C = 0; the outline of the luminaire plane
 // while one is dragged.
 #include "viewer/gl_program.hpp"
+#include "viewer/viewer_state.hpp"
 
 #include <glm/glm.hpp>
 
@@ -31,7 +32,7 @@ class MarkerRenderer {
   MarkerRenderer& operator=(const MarkerRenderer&) = delete;
 
   /// `plane_z`: draw the outline of the horizontal plane at that height over the room.
-  void draw(const std::vector<LuminaireMarker>& markers, std::optional<double> plane_z, double room_length, double room_width,
+  void draw(const std::vector<LuminaireMarker>& markers, std::optional<double> plane_z, const PlanBounds& plan,
             const glm::mat4& view_projection);
 
  private:

@@ -108,7 +108,7 @@ void draw_luminaires(ViewerState& state, PanelActions& actions) {
   ImGui::PushItemWidth(-70.0f);
   Vec3 p = l.position;
   if (ImGui::DragScalarN("position m", ImGuiDataType_Double, p.data(), 3, 0.01f, nullptr, nullptr, "%.3f")) {
-    l.position = clamp_luminaire_position(scene, p);
+    l.position = clamp_luminaire_position(scene, p, l.position);
     actions.luminaires_changed = true;
   }
   if (ImGui::DragScalarN("rotation deg", ImGuiDataType_Double, l.rotation_deg.data(), 3, 0.5f, nullptr, nullptr, "%.1f")) {

@@ -39,6 +39,7 @@ out vec4 frag_colour;
 void main() {
   float direct = texture(u_direct, v_uv).r;
   float indirect = texture(u_indirect, v_uv).r;
+  if (isnan(direct) || isnan(indirect)) discard;  // a cell off the face (outline rooms, holes)
   float lux = u_quantity == 1 ? direct : (u_quantity == 2 ? indirect : direct + indirect);
   float span = max(u_scale_max - u_scale_min, 1e-30);
   vec3 colour = lg_viridis((lux - u_scale_min) / span);
@@ -81,11 +82,13 @@ RoomRenderer::RoomRenderer(const Results& first) {
                                          "#version 330 core\n" + viridis_glsl() + k_fragment_main);
   GLint max_size = 0;
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
-  for (std::size_t i = 0; i < k_face_count; ++i) {
+  faces_.resize(first.faces.size());
+  for (std::size_t i = 0; i < faces_.size(); ++i) {
     FaceGl& f = faces_[i];
     f.grid = first.faces[i].grid;
+    if (f.grid.name == face_name(Face::workplane)) workplane_ = i;
     if (f.grid.nu > max_size || f.grid.nv > max_size) {
-      throw RuntimeError("viewer: face " + std::string(face_name(f.grid.face)) + " has " + std::to_string(f.grid.nu) + " x " +
+      throw RuntimeError("viewer: face " + f.grid.name + " has " + std::to_string(f.grid.nu) + " x " +
                          std::to_string(f.grid.nv) + " texels, more than this OpenGL's texture limit of " +
                          std::to_string(max_size) + " (use a larger texel_size)");
     }
@@ -131,12 +134,13 @@ RoomRenderer::~RoomRenderer() {
 
 void RoomRenderer::upload(const Results& results) {
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  for (std::size_t i = 0; i < k_face_count; ++i) {
+  if (results.faces.size() != faces_.size()) throw RuntimeError("viewer: the results do not hold the faces of the scene");
+  for (std::size_t i = 0; i < faces_.size(); ++i) {
     const FaceGl& f = faces_[i];
     const FaceResult& r = results.faces[i];
     if (r.grid.nu != f.grid.nu || r.grid.nv != f.grid.nv || r.direct_lux.size() != f.grid.texel_count() ||
         r.indirect_lux.size() != f.grid.texel_count()) {
-      throw RuntimeError("viewer: the results of face " + std::string(face_name(f.grid.face)) + " do not match its grid");
+      throw RuntimeError("viewer: the results of face " + f.grid.name + " do not match its grid");
     }
     glBindTexture(GL_TEXTURE_2D, f.direct_texture);
     glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, f.grid.nu, f.grid.nv, GL_RED, GL_FLOAT, r.direct_lux.data());
@@ -172,10 +176,11 @@ void RoomRenderer::draw_face(const FaceGl& f, const RoomDrawSettings& s, float a
 void RoomRenderer::draw_faces(const RoomDrawSettings& s, const glm::mat4& view_projection, const glm::vec3& eye) {
   set_frame_uniforms(s, view_projection);
   glDisable(GL_BLEND);
-  for (const FaceGl& f : faces_) {
-    // Seen from behind its plane (from outside the room), a face is not drawn.
-    const bool from_room_side = glm::dot(eye - to_vec3(f.grid.origin), to_vec3(f.grid.normal)) >= 0.0f;
-    if (f.grid.face != Face::workplane && from_room_side) draw_face(f, s, 1.0f);
+  for (std::size_t i = 0; i < faces_.size(); ++i) {
+    const FaceGl& f = faces_[i];
+    // Seen from behind its plane (from outside the room, or inside a box), a face is not drawn.
+    const bool from_front = glm::dot(eye - to_vec3(f.grid.origin), to_vec3(f.grid.normal)) >= 0.0f;
+    if (i != workplane_ && from_front) draw_face(f, s, 1.0f);
   }
 }
 
@@ -185,7 +190,7 @@ void RoomRenderer::draw_workplane(const RoomDrawSettings& s, const glm::mat4& vi
   glEnable(GL_BLEND);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   glDepthMask(GL_FALSE);
-  draw_face(faces_[static_cast<std::size_t>(Face::workplane)], s, s.workplane_opacity);
+  draw_face(faces_[workplane_], s, s.workplane_opacity);
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
 }

@@ -12,6 +12,7 @@
 
 #include <array>
 #include <memory>
+#include <vector>
 
 namespace luxgrid::viewer {
 
@@ -39,8 +40,9 @@ class RoomRenderer {
   /// Replaces every texture's texels. The grids must be those of the constructor.
   void upload(const Results& results);
 
-  /// The six faces, opaque; a face is drawn only from the room side of its plane, so from
-  /// outside the room the near walls vanish and show the inside (a cutaway view).
+  /// Every face but the working plane, opaque; a face is drawn only from the side its normal
+  /// points to (into the room, out of an obstacle), so from outside the room the near walls
+  /// vanish and show the inside (a cutaway view). Absent cells (NaN) are not drawn.
   void draw_faces(const RoomDrawSettings& settings, const glm::mat4& view_projection, const glm::vec3& eye);
   /// The working plane, blended over what is drawn, seen from both sides. Call after the
   /// opaque geometry.
@@ -55,7 +57,8 @@ class RoomRenderer {
   void set_frame_uniforms(const RoomDrawSettings& settings, const glm::mat4& view_projection);
 
   std::unique_ptr<GlProgram> program_;
-  std::array<FaceGl, k_face_count> faces_{};
+  std::vector<FaceGl> faces_;  // every face of the results: the box's seven, or a room's of any shape with its obstacles
+  std::size_t workplane_ = 0;
 };
 
 }  // namespace luxgrid::viewer

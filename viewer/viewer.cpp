@@ -59,8 +59,9 @@ Layout make_layout(const Window& window) {
 }
 
 std::vector<glm::dvec3> room_corners(const Room& room) {
+  const PlanBounds b = plan_bounds(room);
   std::vector<glm::dvec3> c;
-  for (int i = 0; i < 8; ++i) c.emplace_back(i & 1 ? room.length : 0.0, i & 2 ? room.width : 0.0, i & 4 ? room.height : 0.0);
+  for (int i = 0; i < 8; ++i) c.emplace_back(i & 1 ? b.x1 : b.x0, i & 2 ? b.y1 : b.y0, i & 4 ? room.height : 0.0);
   return c;
 }
 
@@ -70,8 +71,9 @@ std::vector<glm::dvec3> room_corners(const Room& room) {
 /// view, to see the ceiling.
 OrbitCamera cutaway_camera(const Room& room, int width, int height) {
   OrbitCamera cam;
-  cam.target = glm::dvec3(room.length / 2, room.width / 2, room.height * 0.3);
-  cam.yaw_deg = room.length >= room.width ? -90.0 : 180.0;
+  const PlanBounds b = plan_bounds(room);
+  cam.target = glm::dvec3(0.5 * (b.x0 + b.x1), 0.5 * (b.y0 + b.y1), room.height * 0.3);
+  cam.yaw_deg = b.x1 - b.x0 >= b.y1 - b.y0 ? -90.0 : 180.0;
   cam.pitch_deg = 45.0;
   cam.distance = fit_distance(cam, room_corners(room), width, height, 12.0);
   return cam;
@@ -81,8 +83,10 @@ OrbitCamera cutaway_camera(const Room& room, int width, int height) {
 /// but the two nearest walls is in view, the ceiling included.
 OrbitCamera inside_camera(const Room& room) {
   OrbitCamera cam;
-  cam.target = glm::dvec3(room.length * 0.6, room.width * 0.6, room.height * 0.3);
-  const glm::dvec3 eye(room.length * 0.06, room.width * 0.08, room.height * 0.55);
+  const PlanBounds b = plan_bounds(room);
+  const double L = b.x1 - b.x0, W = b.y1 - b.y0;
+  cam.target = glm::dvec3(b.x0 + L * 0.6, b.y0 + W * 0.6, room.height * 0.3);
+  const glm::dvec3 eye(b.x0 + L * 0.06, b.y0 + W * 0.08, room.height * 0.55);
   const glm::dvec3 d = eye - cam.target;
   cam.distance = glm::length(d);
   cam.yaw_deg = glm::degrees(std::atan2(d.y, d.x));
@@ -132,11 +136,12 @@ void write_probes(const std::string& path, const ViewerState& s, const Layout& l
     const Vec3& p = s.scene.luminaires[i].position;
     add("floor_below_luminaire_" + std::to_string(i), p[0], p[1]);
   }
-  const double inset = 0.15, L = s.scene.room.length, W = s.scene.room.width;
-  add("floor_corner_x0_y0", inset, inset);
-  add("floor_corner_x1_y0", L - inset, inset);
-  add("floor_corner_x1_y1", L - inset, W - inset);
-  add("floor_corner_x0_y1", inset, W - inset);
+  const PlanBounds b = plan_bounds(s.scene.room);
+  const double inset = 0.15;
+  add("floor_corner_x0_y0", b.x0 + inset, b.y0 + inset);
+  add("floor_corner_x1_y0", b.x1 - inset, b.y0 + inset);
+  add("floor_corner_x1_y1", b.x1 - inset, b.y1 - inset);
+  add("floor_corner_x0_y1", b.x0 + inset, b.y1 - inset);
   j["probes"] = probes;
   std::ofstream f(path);
   f << j.dump(2) << "\n";
@@ -244,8 +249,9 @@ class Viewer {
     if (drag_.active() && io.MouseDown[0] && (io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f)) {
       const Ray ray = ray_from_pixel(state_.camera, mx, my, l.view_width, l.window_height);
       LuminaireSpec& lum = state_.scene.luminaires[static_cast<std::size_t>(state_.selected)];
-      if (const auto p = drag_.update(ray, state_.scene.room.length, state_.scene.room.width, 0.01)) {
-        lum.position = clamp_luminaire_position(state_.scene, {p->x, p->y, p->z});
+      const PlanBounds b = plan_bounds(state_.scene.room);
+      if (const auto p = drag_.update(ray, b.x0, b.x1, b.y0, b.y1, 0.01)) {
+        lum.position = clamp_luminaire_position(state_.scene, {p->x, p->y, p->z}, lum.position);
         request_update();
       }
     } else if (orbiting_ && io.MouseDown[0]) {
@@ -273,7 +279,7 @@ class Viewer {
     room_renderer_->draw_faces(state_.draw, vp, eye);
     std::optional<double> plane;
     if (drag_.active() && state_.selected >= 0) plane = state_.scene.luminaires[static_cast<std::size_t>(state_.selected)].position[2];
-    marker_renderer_->draw(markers_of(state_), plane, state_.scene.room.length, state_.scene.room.width, vp);
+    marker_renderer_->draw(markers_of(state_), plane, plan_bounds(state_.scene.room), vp);
     room_renderer_->draw_workplane(state_.draw, vp);
     glDisable(GL_DEPTH_TEST);
     glViewport(0, 0, l.fb_width, l.fb_height);
@@ -334,15 +340,15 @@ class Viewer {
   void benchmark_drag() {
     window_.set_vsync(false);
     finish_uploads_ = true;
-    const Room& room = state_.scene.room;
+    const PlanBounds b = plan_bounds(state_.scene.room);
+    const double cx = 0.5 * (b.x0 + b.x1), cy = 0.5 * (b.y0 + b.y1), rx = 0.35 * (b.x1 - b.x0), ry = 0.35 * (b.y1 - b.y0);
     LuminaireSpec& lum = state_.scene.luminaires.at(0);
     const Vec3 start = lum.position;
     constexpr int k_warmup = 3;
     std::vector<double> wall, engine_total, kernel, reduction, solve, readback, upload, frame_ms;
     for (int k = 0; k < k_warmup + options_.benchmark_drag; ++k) {
       const double a = 2.0 * 3.14159265358979323846 * k / std::max(1, options_.benchmark_drag);
-      lum.position = clamp_luminaire_position(
-          state_.scene, {room.length / 2 + 0.35 * room.length * std::cos(a), room.width / 2 + 0.35 * room.width * std::sin(a), start[2]});
+      lum.position = clamp_luminaire_position(state_.scene, {cx + rx * std::cos(a), cy + ry * std::sin(a), start[2]}, lum.position);
       const auto t0 = Clock::now();
       request_update();
       take(worker_->wait_for(last_request_));
@@ -399,11 +405,6 @@ class Viewer {
 
 int run_viewer(const ViewerOptions& options) {
   Scene scene = load_scene(options.scene_path);  // a bad scene is reported before any window opens
-  // The viewer draws the box room's seven faces; rooms of any shape and obstacles come with
-  // the radiosity exchange that their default mode needs (docs/geometry.md, "Status").
-  if (!scene.is_empty_box())
-    throw RuntimeError(scene.name + ": the viewer does not draw rooms with an outline or obstacles yet; "
-                                    "`luxgrid compute --direct-only` computes them");
   Viewer viewer(options, std::move(scene));
   return viewer.run();
 }

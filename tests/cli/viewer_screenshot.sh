@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # `luxgrid view --screenshot` under Xvfb: the PNG is 640 x 480 and its floor is brighter under
-# the luminaires than in the corners, as the computed illuminance says it must be. Also: bad
+# the luminaires than in the corners, as the computed illuminance says it must be; the same for
+# the L-shaped office with desks (a room of any shape with obstacles). Also: bad
 # --size is bad usage (exit 2), no DISPLAY is a runtime failure (exit 1) with a clear message.
 # Usage: bash viewer_screenshot.sh <luxgrid-binary> <source-dir> <work-dir>
 set -euo pipefail
@@ -44,8 +45,12 @@ xvfb-run -a -s "-screen 0 1280x1024x24" \
   --screenshot-probes "$work/probes.json" >out.txt 2>err.txt || fail "screenshot run failed: $(cat err.txt)"
 cat out.txt
 [ -s shot.png ] || fail "no shot.png"
+xvfb-run -a -s "-screen 0 1280x1024x24" \
+  "$luxgrid" view "$src/examples/l-office.json" --screenshot "$work/l-shot.png" --size 640x480 \
+  --screenshot-probes "$work/l-probes.json" >l-out.txt 2>l-err.txt || fail "L-office screenshot failed: $(cat l-err.txt)"
+[ -s l-shot.png ] || fail "no l-shot.png"
 
-python3 - "$work/shot.png" "$work/probes.json" <<'PY'
+python3 - "$work/shot.png" "$work/probes.json" "$work/l-shot.png" "$work/l-probes.json" <<'PY'
 import json, struct, sys, zlib
 
 def read_png(path):
@@ -87,41 +92,44 @@ def read_png(path):
         prev = line
     return width, height, ch, rows
 
-png, probes_path = sys.argv[1], sys.argv[2]
-w, h, ch, rows = read_png(png)
-assert (w, h) == (640, 480), f"screenshot is {w}x{h}, expected 640x480"
+def check(png, probes_path):
+  w, h, ch, rows = read_png(png)
+  assert (w, h) == (640, 480), f"screenshot is {w}x{h}, expected 640x480"
 
-def luminance(px, py, r=2):
-    """Mean relative luminance (sRGB codes, Rec. 709 weights) of a (2r+1)^2 window."""
-    total, n = 0.0, 0
-    for y in range(int(py) - r, int(py) + r + 1):
-        for x in range(int(px) - r, int(px) + r + 1):
-            p = rows[y][x * ch:x * ch + 3]
-            total += 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]
-            n += 1
-    return total / n
+  def luminance(px, py, r=2):
+      """Mean relative luminance (sRGB codes, Rec. 709 weights) of a (2r+1)^2 window."""
+      total, n = 0.0, 0
+      for y in range(int(py) - r, int(py) + r + 1):
+          for x in range(int(px) - r, int(px) + r + 1):
+              p = rows[y][x * ch:x * ch + 3]
+              total += 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]
+              n += 1
+      return total / n
 
-probes = json.load(open(probes_path))
-assert (probes["width"], probes["height"]) == (640, 480)
-seen = {p["name"]: p for p in probes["probes"] if p["visible"]}
-below = [p for n, p in seen.items() if n.startswith("floor_below_luminaire_")]
-corners = [p for n, p in seen.items() if n.startswith("floor_corner_")]
-assert below and corners, f"probes not in view: {probes}"
-for p in below + corners:
-    p["luminance"] = luminance(*p["pixel"])
-    print(f'{p["name"]:26s} pixel ({p["pixel"][0]:6.1f}, {p["pixel"][1]:6.1f})  {p["lux"]:7.1f} lx  luminance {p["luminance"]:6.1f}')
-darkest_corner = max(corners, key=lambda p: p["luminance"])
-for p in below:
-    # The map's luminance rises with illuminance, so more lux must look brighter.
-    if p["lux"] > darkest_corner["lux"] * 1.2:
-        assert p["luminance"] > darkest_corner["luminance"] + 5, \
-            f'{p["name"]} ({p["lux"]:.0f} lx) is not brighter than {darkest_corner["name"]} ({darkest_corner["lux"]:.0f} lx)'
-assert max(p["luminance"] for p in below) > max(p["luminance"] for p in corners) + 5
-# The panel (right of the 3D view) holds the legend: its colour bar spans dark violet to yellow.
-vx, vy, vw, vh = probes["view"]
-assert vw < w, "no panel beside the 3D view"
-panel = [rows[y][x * ch:x * ch + 3] for y in range(0, 120) for x in range(vw, w)]
-assert any(p[0] < 90 and p[1] < 20 and p[2] > 60 for p in panel), "no dark violet (legend low end) in the panel"
-assert any(p[0] > 230 and p[1] > 210 and p[2] < 70 for p in panel), "no yellow (legend high end) in the panel"
-print("ok: 640x480, floor below the luminaires brighter than the corners, legend present")
+  probes = json.load(open(probes_path))
+  assert (probes["width"], probes["height"]) == (640, 480)
+  seen = {p["name"]: p for p in probes["probes"] if p["visible"] and p["lux"] is not None}
+  below = [p for n, p in seen.items() if n.startswith("floor_below_luminaire_")]
+  corners = [p for n, p in seen.items() if n.startswith("floor_corner_")]
+  assert below and corners, f"probes not in view: {probes}"
+  for p in below + corners:
+      p["luminance"] = luminance(*p["pixel"])
+      print(f'{p["name"]:26s} pixel ({p["pixel"][0]:6.1f}, {p["pixel"][1]:6.1f})  {p["lux"]:7.1f} lx  luminance {p["luminance"]:6.1f}')
+  darkest_corner = max(corners, key=lambda p: p["luminance"])
+  for p in below:
+      # The map's luminance rises with illuminance, so more lux must look brighter.
+      if p["lux"] > darkest_corner["lux"] * 1.2:
+          assert p["luminance"] > darkest_corner["luminance"] + 5, \
+              f'{p["name"]} ({p["lux"]:.0f} lx) is not brighter than {darkest_corner["name"]} ({darkest_corner["lux"]:.0f} lx)'
+  assert max(p["luminance"] for p in below) > max(p["luminance"] for p in corners) + 5
+  # The panel (right of the 3D view) holds the legend: its colour bar spans dark violet to yellow.
+  vx, vy, vw, vh = probes["view"]
+  assert vw < w, "no panel beside the 3D view"
+  panel = [rows[y][x * ch:x * ch + 3] for y in range(0, 120) for x in range(vw, w)]
+  assert any(p[0] < 90 and p[1] < 20 and p[2] > 60 for p in panel), "no dark violet (legend low end) in the panel"
+  assert any(p[0] > 230 and p[1] > 210 and p[2] < 70 for p in panel), "no yellow (legend high end) in the panel"
+  print("ok: 640x480, floor below the luminaires brighter than the corners, legend present (" + png + ")")
+
+for k in range(1, len(sys.argv), 2):
+    check(sys.argv[k], sys.argv[k + 1])
 PY
