@@ -196,12 +196,28 @@ TEST_F(OccludedDirect, FluxOverAllFacesEqualsTheLumensInAFurnishedL) {
                  test::box("baffle", {5.0, 2.0, 2.2}, {2.0, 0.05, 0.4})};
   add_luminaire(s, isotropic(1000.0), {5.5, 1.5, 2.6});
   add_luminaire(s, isotropic(2000.0), {1.5, 5.0, 1.9});
+  // A 1.2 x 0.15 x 0.05 m box opening (direct-indirect, cos-shaped both ways), emitting from
+  // its parts' quadrature points, each tested for visibility.
+  {
+    std::vector<double> gammas, cd;
+    for (int g = 0; g <= 180; g += 5) {
+      gammas.push_back(g);
+      cd.push_back((g <= 90 ? 300.0 : 120.0) * std::fabs(std::cos(g * k_pi / 180.0)));
+    }
+    Photometry p = photometry_from_table({0.0}, gammas, cd, "box-opening");
+    p.format = "IES LM-63-2002";
+    p.luminous_opening_m = {0.15, 1.2, 0.05, {}};
+    const auto photometry = std::make_shared<const Photometry>(p);
+    add_luminaire(s, photometry, {2.0, 3.0, 2.5}, /*point=*/false);
+  }
+  const double lumens = 3000.0 + integrate_flux(*s.luminaires[2].photometry).total_lm;
   const Results r = direct_only(s);
+  ASSERT_FALSE(r.luminaire_items[2].point_source);
   double flux = 0.0;
   for (const FaceResult& f : r.faces)
     if (f.grid.name != "workplane") flux += f.direct_flux_lm;
-  EXPECT_NEAR(flux / 3000.0, 1.0, 1e-3);
-  RecordProperty("flux_ratio", std::to_string(flux / 3000.0));
+  EXPECT_NEAR(flux / lumens, 1.0, 1e-3);
+  RecordProperty("flux_ratio", std::to_string(flux / lumens));
   // The faces left out are not there; the others are.
   EXPECT_EQ(r.find_face("desk-1.bottom"), nullptr);
   EXPECT_EQ(r.find_face("cabinet.side_2"), nullptr);
