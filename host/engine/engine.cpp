@@ -313,6 +313,7 @@ struct Engine::Impl {
       fr.indirect_lux.assign(n, 0.0f);
       if (any_radiosity)
         for (std::size_t i = 0; i < n; ++i) fr.indirect_lux[i] = static_cast<float>(mf) * rad.indirect_lux[first + i];
+      fr.outline_uv = sf.region;
       if (!parts.empty()) {
         fr.cell_area_m2.resize(n);
         fr.centroid_uv.resize(n);

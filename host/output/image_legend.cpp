@@ -1,6 +1,7 @@
 #include "host/output/image_legend.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -230,6 +231,26 @@ Canvas render_face_png(const FaceResult& face, const ColorScale& scale, FacePngL
       c.fill_rect(img_x + x * s, img_y + y * s, s, s, viridis(scale.normalise(e)));
     }
   c.frame_rect(img_x - 1, img_y - 1, img_w + 2, img_h + 2, k_frame);
+  // The outline of a face cut by a polygon (contract: PNGs of outline faces draw the polygon).
+  if (!face.outline_uv.empty()) {
+    const auto to_pixel = [&](const Vec2& q) {
+      const double cu = q[0] / g.du, cv = q[1] / g.dv;  // texel units
+      const double a = l.transposed ? cv : cu, b = l.transposed ? cu : cv;
+      const double x = l.flip_x ? l.width - a : a, y = l.flip_y ? l.height - b : b;
+      return std::array<double, 2>{img_x + x * s, img_y + y * s};
+    };
+    const std::size_t n = face.outline_uv.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto p = to_pixel(face.outline_uv[k]), q = to_pixel(face.outline_uv[(k + 1) % n]);
+      const int steps = std::max(1, static_cast<int>(std::ceil(std::max(std::abs(q[0] - p[0]), std::abs(q[1] - p[1])))));
+      for (int t = 0; t <= steps; ++t) {
+        const double f = static_cast<double>(t) / steps;
+        const int x = static_cast<int>(std::lround(p[0] + f * (q[0] - p[0]))), y = static_cast<int>(std::lround(p[1] + f * (q[1] - p[1])));
+        for (int dy = -1; dy <= 0; ++dy)
+          for (int dx = -1; dx <= 0; ++dx) c.set(x + dx, y + dy, k_ink);  // 2 px wide
+      }
+    }
+  }
 
   // Orientation: coordinates of the edges and the axis directions.
   const auto draw_h_axis = [&](int x, int y) {

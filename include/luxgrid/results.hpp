@@ -54,6 +54,9 @@ struct FaceResult {
   std::vector<float> indirect_lux;
   std::vector<double> cell_area_m2;
   std::vector<Vec2> centroid_uv;
+  /// The polygon that cuts the face's cells (floor, ceiling, working plane of an outline room),
+  /// in the face's (u, v) metres; empty when the face is its rectangle.
+  std::vector<Vec2> outline_uv;
   double mean_lux = 0.0, min_lux = 0.0, max_lux = 0.0;  ///< of the total (direct + indirect), area-weighted over present cells
   double direct_flux_lm = 0.0;                           ///< sum over texels of direct E * cell area
   double area_m2 = 0.0;                                  ///< of the present cells
