@@ -300,5 +300,85 @@ TEST_F(OccludedDirect, ExrHoldsNanForAbsentCells) {
   EXPECT_EQ(r.face(Face::floor).cells, 144u - 6u);
 }
 
+
+// A convex outline equal to the box (the rectangle [0, 6] x [0, 4]) runs the occlusion variant
+// with nothing to occlude: it must give the box room's numbers, texel by texel.
+TEST_F(OccludedDirect, AnOutlineEqualToTheBoxGivesTheBoxNumbers) {
+  Scene box = base_scene(Room(6.0, 4.0, 3.0), 0.1);
+  add_luminaire(box, isotropic(1000.0), {1.5, 1.0, 2.6});
+  add_luminaire(box, isotropic(2000.0), {4.2, 2.9, 2.2});
+  Scene outline = box;
+  outline.room = Room({{0, 0}, {6, 0}, {6, 4}, {0, 4}}, 3.0);
+  const Results a = direct_only(box), b = direct_only(outline);
+  const char* pairs[][2] = {{"floor", "floor"},    {"ceiling", "ceiling"}, {"wall_y0", "wall_0"}, {"wall_x1", "wall_1"},
+                            {"wall_y1", "wall_2"}, {"wall_x0", "wall_3"},  {"workplane", "workplane"}};
+  for (const auto& p : pairs) {
+    const FaceResult* fa = a.find_face(p[0]);
+    const FaceResult* fb = b.find_face(p[1]);
+    ASSERT_TRUE(fa && fb) << p[0];
+    ASSERT_EQ(fa->grid.nu, fb->grid.nu) << p[0];
+    ASSERT_EQ(fa->grid.nv, fb->grid.nv) << p[0];
+    // wall_0 runs along +x like wall_y0; wall_1 along +y like wall_x1; wall_2 and wall_3 run
+    // the other way (counter-clockwise) than wall_y1 and wall_x0: their u is mirrored.
+    const bool reversed = std::string(p[1]) == "wall_2" || std::string(p[1]) == "wall_3";
+    double worst = 0.0;
+    for (int iv = 0; iv < fa->grid.nv; ++iv)
+      for (int iu = 0; iu < fa->grid.nu; ++iu) {
+        const float ea = fa->direct_lux[static_cast<std::size_t>(iv * fa->grid.nu + iu)];
+        const float eb = fb->direct_lux[static_cast<std::size_t>(iv * fb->grid.nu + (reversed ? fb->grid.nu - 1 - iu : iu))];
+        if (ea > 0) worst = std::max(worst, std::abs(static_cast<double>(eb) - ea) / ea);
+      }
+    EXPECT_LT(worst, 1e-5) << p[0];
+    EXPECT_NEAR(fb->direct_flux_lm / fa->direct_flux_lm, 1.0, 1e-5) << p[0];
+  }
+}
+
+// Mirrored and turned copies of a furnished L give the mirrored and turned values: x -> 8 - x
+// (the outline then runs clockwise and is reversed by the orientation rule), and a quarter
+// turn (x, y) -> (7 - y, x) of the outline, the boxes (rotation + 90 degrees) and the sources.
+TEST_F(OccludedDirect, MirroredAndTurnedCopiesGiveMirroredAndTurnedValues) {
+  Scene s = base_scene(Room({{0, 0}, {8, 0}, {8, 4}, {4, 4}, {4, 7}, {0, 7}}, 3.0), 0.1);
+  s.obstacles = {test::box("desk", {2.0, 1.5, 0.0}, {1.6, 0.8, 0.75}, 20.0), test::box("column", {6.0, 2.5, 0.0}, {0.4, 0.4, 3.0})};
+  add_luminaire(s, isotropic(1000.0), {3.0, 2.0, 2.5});
+  add_luminaire(s, isotropic(1500.0), {1.5, 5.5, 2.2});
+  const auto transformed = [&](auto map, double turn_deg) {
+    Scene t = s;
+    for (Vec2& v : t.room.outline) {
+      const Vec3 q = map(Vec3{v[0], v[1], 0});
+      v = {q[0], q[1]};
+    }
+    for (Obstacle& o : t.obstacles) {
+      o.position = map(o.position);
+      o.rotation_z_deg = turn_deg == 0.0 ? -o.rotation_z_deg : o.rotation_z_deg + turn_deg;
+    }
+    for (LuminaireSpec& l : t.luminaires) l.position = map(l.position);
+    return t;
+  };
+  const Results base = direct_only(s);
+  const FaceResult& floor = base.face(Face::floor);
+  const auto compare = [&](const Results& r, auto cell_of, const char* what) {
+    const FaceResult& f = r.face(Face::floor);
+    double worst = 0.0;
+    int compared = 0;
+    for (int iv = 0; iv < floor.grid.nv; ++iv)
+      for (int iu = 0; iu < floor.grid.nu; ++iu) {
+        const std::size_t i = static_cast<std::size_t>(iv * floor.grid.nu + iu);
+        if (!floor.present(i) || !(floor.direct_lux[i] > 1.0f)) continue;
+        const std::size_t j = cell_of(iu, iv, f.grid.nu);
+        worst = std::max(worst, std::abs(static_cast<double>(f.direct_lux[j]) - floor.direct_lux[i]) / floor.direct_lux[i]);
+        ++compared;
+      }
+    EXPECT_GT(compared, 3000) << what;
+    EXPECT_LT(worst, 1e-4) << what;  // the same shadows on the mirrored grid, to float rounding
+    RecordProperty(std::string("worst_") + what, std::to_string(worst));
+  };
+  const Results mirrored = direct_only(transformed([](const Vec3& p) { return Vec3{8.0 - p[0], p[1], p[2]}; }, 0.0));
+  compare(mirrored, [&](int iu, int iv, int nu) { return static_cast<std::size_t>(iv * nu + (nu - 1 - iu)); }, "mirrored");
+  // The quarter turn maps the floor's bounding box [0, 8] x [0, 7] to [0, 7] x [0, 8]: cell
+  // (iu, iv) goes to (69 - iv, iu).
+  const Results turned = direct_only(transformed([](const Vec3& p) { return Vec3{7.0 - p[1], p[0], p[2]}; }, 90.0));
+  compare(turned, [&](int iu, int iv, int nu) { return static_cast<std::size_t>(iu * nu + (69 - iv)); }, "turned");
+}
+
 }  // namespace
 }  // namespace luxgrid

@@ -149,5 +149,46 @@ TEST_F(OccludedRadiosity, CrossCheckAnOutlineRectangleAgainstTheBoxRadiosity) {
   }
 }
 
+
+// A closed form for an occluded pair: a 1 m square on the floor and the 1 m square of ceiling
+// right above it, 3 m apart, exchange A F = the parallel-rectangle closed form (Howell's
+// catalogue, C-11: F = 0.0675 for a = b = 1, c = 3, computed here from the formula) when nothing
+// is between them, and exactly 0 when a 1.6 m square slab hangs in between.
+TEST_F(OccludedRadiosity, ClosedFormForAnOccludedPairOfPatches) {
+  const auto pair_exchange = [&](bool slab) {
+    Scene s = uniform_scene(Room(4.0, 4.0, 3.0), 0.5);
+    s.texel_size = 0.25;
+    s.patch_size = 1.0;
+    s.luminaires[0].position = {3.5, 3.5, 2.5};
+    if (slab) s.obstacles = {test::box("slab", {1.5, 1.5, 1.4}, {1.6, 1.6, 0.2})};
+    const std::vector<SceneFace> faces = scene_faces(s);
+    const detail::OccludedGeometry g = detail::make_occluded_geometry(s, faces);
+    const detail::AnyRadiosity rad(runtime(), s, faces, std::vector<std::vector<double>>(faces.size()), g.occluders,
+                                   /*balance_closure=*/false);
+    const auto& P = rad.patches();
+    int floor = -1, ceiling = -1;
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      const SceneFace& f = faces[static_cast<std::size_t>(P[i].face)];
+      const bool here = std::abs(P[i].centre[0] - 1.5) < 1e-9 && std::abs(P[i].centre[1] - 1.5) < 1e-9;
+      if (here && f.kind == FaceKind::floor) floor = static_cast<int>(i);
+      if (here && f.kind == FaceKind::ceiling) ceiling = static_cast<int>(i);
+    }
+    EXPECT_GE(floor, 0);
+    EXPECT_GE(ceiling, 0);
+    return rad.exchange()[static_cast<std::size_t>(floor) * P.size() + static_cast<std::size_t>(ceiling)];
+  };
+  // Parallel, directly opposed unit squares at distance c: X = a/c, Y = b/c,
+  // F = 2/(pi X Y) [ ln sqrt((1+X^2)(1+Y^2)/(1+X^2+Y^2)) + X sqrt(1+Y^2) atan(X/sqrt(1+Y^2))
+  //                 + Y sqrt(1+X^2) atan(Y/sqrt(1+X^2)) - X atan X - Y atan Y ].
+  const double X = 1.0 / 3.0, Y = X;
+  const double F = 2.0 / (3.14159265358979323846 * X * Y) *
+                   (std::log(std::sqrt((1 + X * X) * (1 + Y * Y) / (1 + X * X + Y * Y))) +
+                    X * std::sqrt(1 + Y * Y) * std::atan(X / std::sqrt(1 + Y * Y)) +
+                    Y * std::sqrt(1 + X * X) * std::atan(Y / std::sqrt(1 + X * X)) - X * std::atan(X) - Y * std::atan(Y));
+  // The raw exchange (before closure balancing) of the two 1 m2 patches is A F = F.
+  EXPECT_NEAR(pair_exchange(false) / F, 1.0, 1e-3);
+  EXPECT_EQ(pair_exchange(true), 0.0);
+}
+
 }  // namespace
 }  // namespace luxgrid

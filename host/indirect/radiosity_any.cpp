@@ -91,7 +91,8 @@ long long requested_any_patch_count(const Scene& s, const std::vector<SceneFace>
 }
 
 AnyRadiosity::AnyRadiosity(ClRuntime& runtime, const Scene& scene, const std::vector<SceneFace>& faces,
-                           const std::vector<std::vector<double>>& cell_area, const Occluders& occluders)
+                           const std::vector<std::vector<double>>& cell_area, const Occluders& occluders,
+                           bool balance_closure)
     : faces_(faces), cell_area_(cell_area) {
   const auto t0 = Clock::now();
   const double wp = scene.workplane_height, lp = scene.effective_luminaire_plane_height();
@@ -234,7 +235,7 @@ AnyRadiosity::AnyRadiosity(ClRuntime& runtime, const Scene& scene, const std::ve
   // Closure and reciprocity: the rows of an enclosure sum to the patch's area. Visibility from
   // a few points leaves rows a little off; symmetric balancing restores both, as in the box.
   raw_closure_defect_ = n > 0 ? max_closure_defect(G_, area_) : 0.0;
-  if (n > 0) balance_exchange(G_, area_, 1e-10, 200);
+  if (n > 0 && balance_closure) balance_exchange(G_, area_, 1e-10, 200);
   G_packed_ = PackedSymmetric(G_, n);
   setup_ms_ = ms_since(t0);
 }

@@ -43,8 +43,10 @@ struct AnyRadiosityRun {
 class AnyRadiosity {
  public:
   /// `cell_area`: per face, each cell's part area (empty: every cell whole).
+  /// `balance_closure` false keeps the exchange as the device computed it (tests of the raw
+  /// form factors); the solver always balances.
   AnyRadiosity(ClRuntime& runtime, const Scene& scene, const std::vector<SceneFace>& faces,
-               const std::vector<std::vector<double>>& cell_area, const Occluders& occluders);
+               const std::vector<std::vector<double>>& cell_area, const Occluders& occluders, bool balance_closure = true);
 
   /// One update from the flat direct texel values (initial lux, face order).
   void run(const std::vector<float>& direct_lux, AnyRadiosityRun& out) const;
