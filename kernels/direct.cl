@@ -550,7 +550,7 @@ LG_INLINE float lg_adaptive_illuminance(LG_LUM_SPACE const lg_luminaire* lum, lg
 #define LG_OCC_TEST_PARAMS                                                                                          \
   const lg_occlusion occ, __global const lg_box *boxes, __global const lg_wall *walls, __global const int *cell_start, \
       __global const int *cell_items, __global const float2 *outline, const int outline_count
-#define LG_LIT_DEPTH 4     /* halvings of a cell cut by a shadow edge or by its face's outline */
+#define LG_LIT_DEPTH 3     /* halvings of a cell cut by a shadow edge or by its face's outline */
 #define LG_LIT_MIN_DEPTH 2 /* every such cell is cut at least into 4 x 4 parts */
 #define LG_LIT_STACK 24
 
