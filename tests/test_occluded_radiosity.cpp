@@ -49,6 +49,12 @@ Scene uniform_scene(Room room, double rho) {
   return s;
 }
 
+std::vector<std::vector<CellPart>> all_cell_parts(const std::vector<SceneFace>& faces) {
+  std::vector<std::vector<CellPart>> parts;
+  for (const SceneFace& f : faces) parts.push_back(cell_parts(f));
+  return parts;
+}
+
 const std::vector<Vec2> k_l = {{0, 0}, {8, 0}, {8, 4}, {4, 4}, {4, 7}, {0, 7}};
 
 class OccludedRadiosity : public test::DeviceTest {};
@@ -92,8 +98,9 @@ TEST_F(OccludedRadiosity, TheWingsOfAnLExchangeOnlyThroughTheOpening) {
   const auto exchange = [&](const std::vector<Vec2>& outline) {
     const Scene s = uniform_scene(Room(outline, 3.0), 0.5);
     const std::vector<SceneFace> faces = scene_faces(s);
-    const detail::OccludedGeometry g = detail::make_occluded_geometry(s, faces);
-    const detail::AnyRadiosity rad(runtime(), s, faces, std::vector<std::vector<double>>(faces.size()), g.occluders);
+    const auto parts = all_cell_parts(faces);
+    const detail::OccludedGeometry g = detail::make_occluded_geometry(s, faces, parts);
+    const detail::AnyRadiosity rad(runtime(), s, faces, parts, g.occluders);
     int a = -1, b = -1;
     for (std::size_t f = 0; f < faces.size(); ++f) {
       if (faces[f].name == "wall_1") a = static_cast<int>(f);
@@ -162,8 +169,9 @@ TEST_F(OccludedRadiosity, ClosedFormForAnOccludedPairOfPatches) {
     s.luminaires[0].position = {3.5, 3.5, 2.5};
     if (slab) s.obstacles = {test::box("slab", {1.5, 1.5, 1.4}, {1.6, 1.6, 0.2})};
     const std::vector<SceneFace> faces = scene_faces(s);
-    const detail::OccludedGeometry g = detail::make_occluded_geometry(s, faces);
-    const detail::AnyRadiosity rad(runtime(), s, faces, std::vector<std::vector<double>>(faces.size()), g.occluders,
+    const auto parts = all_cell_parts(faces);
+    const detail::OccludedGeometry g = detail::make_occluded_geometry(s, faces, parts);
+    const detail::AnyRadiosity rad(runtime(), s, faces, parts, g.occluders,
                                    /*balance_closure=*/false);
     const auto& P = rad.patches();
     int floor = -1, ceiling = -1;

@@ -145,19 +145,23 @@ void append_device_luminaires(const LuminaireInstance& l, std::vector<lg_luminai
   }
 }
 
-OccludedGeometry make_occluded_geometry(const Scene& scene, const std::vector<SceneFace>& faces) {
+OccludedGeometry make_occluded_geometry(const Scene& scene, const std::vector<SceneFace>& faces,
+                                        const std::vector<std::vector<CellPart>>& parts) {
   OccludedGeometry g;
   const double luminaire_plane = scene.effective_luminaire_plane_height();
   cl_int first = 0;
-  for (const SceneFace& f : faces) {
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    const SceneFace& f = faces[k];
     // normal.w: the region tests a sample point of a partial cell takes (kernels/direct.cl, lg_on_face).
     const int region = (f.region.empty() ? 0 : 1) + (f.holes.empty() ? 0 : 2);
     const lg_face d = face_record(f.origin, f.u_axis, f.v_axis, f.normal, f.du, f.dv, f.nu, f.nv, f.kind == FaceKind::wall,
                                   scene.workplane_height, luminaire_plane, region, first);
     g.cell_area.resize(static_cast<std::size_t>(d.first_texel), 0.0f);
-    for (int iv = 0; iv < f.nv; ++iv)
-      for (int iu = 0; iu < f.nu; ++iu)
-        g.cell_area.push_back(static_cast<float>(f.whole_rectangle() ? f.du * f.dv : cell_part(f, iu, iv).area_m2));
+    if (parts[k].empty()) {
+      g.cell_area.resize(g.cell_area.size() + f.texel_count(), static_cast<float>(f.du * f.dv));
+    } else {
+      for (const CellPart& c : parts[k]) g.cell_area.push_back(static_cast<float>(c.area_m2));
+    }
     g.faces.push_back(d);
   }
   g.cell_area.resize(round_up(static_cast<std::size_t>(first), LG_TEXEL_ALIGN), 0.0f);

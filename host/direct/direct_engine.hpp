@@ -64,8 +64,10 @@ struct OccludedGeometry {
 };
 
 /// The device view of scene_faces(): faces in that order, with the region flags (1: inside the
-/// outline, 2: outside the boxes the face crosses) and each cell's part area.
-OccludedGeometry make_occluded_geometry(const Scene& scene, const std::vector<SceneFace>& faces);
+/// outline, 2: outside the boxes the face crosses) and each cell's part area (`parts`: per face,
+/// cell_parts(), empty for a whole face).
+OccludedGeometry make_occluded_geometry(const Scene& scene, const std::vector<SceneFace>& faces,
+                                        const std::vector<std::vector<CellPart>>& parts);
 
 struct DirectRun {
   std::vector<float> direct_lux;                           ///< flat, face table order; initial (no MF)

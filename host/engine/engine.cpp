@@ -103,8 +103,8 @@ struct Engine::Impl {
   EngineOptions options;
   detail::ClRuntime runtime;
   std::array<FaceGrid, k_face_count> grids;
-  // A room with an outline or obstacles (direct light only, for now): its faces, their grids
-  // and, per face, the cells' parts (empty when every cell is whole).
+  // A room with an outline or obstacles: its faces, their grids and, per face, the cells'
+  // parts (empty when every cell is whole).
   bool general = false;
   std::vector<SceneFace> general_faces;
   std::vector<FaceGrid> general_grids;
@@ -177,24 +177,11 @@ struct Engine::Impl {
         g.du = f.du;
         g.dv = f.dv;
         general_grids.push_back(g);
-        std::vector<CellPart> parts;
-        if (!f.whole_rectangle()) {
-          parts.reserve(f.texel_count());
-          for (int iv = 0; iv < f.nv; ++iv)
-            for (int iu = 0; iu < f.nu; ++iu) parts.push_back(cell_part(f, iu, iv));
-        }
-        general_parts.push_back(std::move(parts));
+        general_parts.push_back(cell_parts(f));
       }
-      detail::OccludedGeometry geometry = detail::make_occluded_geometry(scene, general_faces);
-      if (effective_mode(scene, options)) {
-        std::vector<std::vector<double>> areas;
-        for (const auto& parts : general_parts) {
-          std::vector<double> a;
-          for (const CellPart& c : parts) a.push_back(c.area_m2);
-          areas.push_back(std::move(a));
-        }
-        any_radiosity = std::make_unique<detail::AnyRadiosity>(runtime, scene, general_faces, areas, geometry.occluders);
-      }
+      detail::OccludedGeometry geometry = detail::make_occluded_geometry(scene, general_faces, general_parts);
+      if (effective_mode(scene, options))
+        any_radiosity = std::make_unique<detail::AnyRadiosity>(runtime, scene, general_faces, general_parts, geometry.occluders);
       direct = std::make_unique<detail::DirectEngine>(runtime, std::move(geometry), distributions, entries);
     } else {
       direct = std::make_unique<detail::DirectEngine>(runtime, grids, bands.workplane_height, bands.luminaire_plane_height,
@@ -289,8 +276,9 @@ struct Engine::Impl {
     return res;
   }
 
-  // A room with an outline or obstacles, direct light only: every face from the texels, the
-  // fluxes summed on the host over each cell's part (the device's flux channels are the box's).
+  // A room with an outline or obstacles: every face from the texels (direct, and the indirect
+  // of AnyRadiosity in radiosity mode), the fluxes summed on the host over each cell's part
+  // (the device's flux channels are the box's).
   Results compute_general() {
     const auto t0 = Clock::now();
     Results res;
@@ -301,6 +289,8 @@ struct Engine::Impl {
     detail::AnyRadiosityRun rad;
     if (any_radiosity) any_radiosity->run(last_run.direct_lux, rad);
     std::size_t first = 0;
+    // Every obstacle, in scene order, with the faces it kept (none when all lie flat against others).
+    for (const Obstacle& o : scene.obstacles) res.obstacles.push_back({o.name, {}});
     double wall_frieze = 0, wall_band = 0;
     double frieze_flux[2] = {0, 0}, walls_flux[2] = {0, 0};  // direct, total (maintained)
     for (std::size_t f = 0; f < general_faces.size(); ++f) {
@@ -358,21 +348,10 @@ struct Engine::Impl {
       fr.mean_lux = area > 0 ? sum / area : 0.0;
       fr.min_lux = fr.cells > 0 ? mn : 0.0;
       fr.max_lux = mx;
-      if (sf.obstacle >= 0) {
-        const std::string& owner = scene.obstacles[static_cast<std::size_t>(sf.obstacle)].name;
-        if (res.obstacles.empty() || res.obstacles.back().first != owner) res.obstacles.push_back({owner, {}});
-        res.obstacles.back().second.push_back(sf.name);
-      }
+      if (sf.obstacle >= 0) res.obstacles[static_cast<std::size_t>(sf.obstacle)].second.push_back(sf.name);
       res.faces.push_back(std::move(fr));
       first += n;
     }
-    // Obstacles whose every face lies flat against another still belong to the list.
-    std::vector<std::pair<std::string, std::vector<std::string>>> all;
-    for (const Obstacle& o : scene.obstacles) {
-      const auto it = std::find_if(res.obstacles.begin(), res.obstacles.end(), [&](const auto& e) { return e.first == o.name; });
-      all.push_back(it != res.obstacles.end() ? *it : std::make_pair(o.name, std::vector<std::string>{}));
-    }
-    res.obstacles = std::move(all);
     const auto band = [&](Surface s, double area_m2, double direct_flux, double total_flux) {
       SurfaceResult& x = res.surfaces[static_cast<std::size_t>(s)];
       x.area_m2 = area_m2;

@@ -61,11 +61,8 @@ double face_rho(const Scene& s, const SceneFace& f, int band) {
 
 /// A cell that an obstacle covers (a floor cell under a desk, a wall cell behind a cabinet): a
 /// point 1 mm in front of its centre lies inside a box. It takes no part in the exchange.
-bool covered(const Scene& s, const Vec3& p, const Vec3& n) {
-  const Vec3 q{p[0] + 1e-3 * n[0], p[1] + 1e-3 * n[1], p[2] + 1e-3 * n[2]};
-  for (const Obstacle& o : s.obstacles)
-    if (obstacle_signed_distance(o, q) < 0.0) return true;
-  return false;
+bool covered(const Occluders& occluders, const Vec3& p, const Vec3& n) {
+  return occluders.inside_box({p[0] + 1e-3 * n[0], p[1] + 1e-3 * n[1], p[2] + 1e-3 * n[2]});
 }
 
 lg_float4 f4(const Vec3& v, double w = 0.0) { return to_float4(v[0], v[1], v[2], w); }
@@ -91,9 +88,9 @@ long long requested_any_patch_count(const Scene& s, const std::vector<SceneFace>
 }
 
 AnyRadiosity::AnyRadiosity(ClRuntime& runtime, const Scene& scene, const std::vector<SceneFace>& faces,
-                           const std::vector<std::vector<double>>& cell_area, const Occluders& occluders,
+                           const std::vector<std::vector<CellPart>>& parts, const Occluders& occluders,
                            bool balance_closure)
-    : faces_(faces), cell_area_(cell_area) {
+    : faces_(faces), parts_(parts) {
   const auto t0 = Clock::now();
   const double wp = scene.workplane_height, lp = scene.effective_luminaire_plane_height();
   std::size_t first = 0;
@@ -125,8 +122,8 @@ AnyRadiosity::AnyRadiosity(ClRuntime& runtime, const Scene& scene, const std::ve
         for (int iv = p.iv0; iv < p.iv1; ++iv)
           for (int iu = p.iu0; iu < p.iu1; ++iu) {
             const std::size_t i = static_cast<std::size_t>(iv) * static_cast<std::size_t>(face.nu) + static_cast<std::size_t>(iu);
-            const double a = cell_area_[f].empty() ? face.du * face.dv : cell_area_[f][i];
-            if (!(a > 0.0) || covered(scene, face.point((iu + 0.5) * face.du, (iv + 0.5) * face.dv), face.normal)) continue;
+            const double a = cell_area(f, i);
+            if (!(a > 0.0) || covered(occluders, face.point((iu + 0.5) * face.du, (iv + 0.5) * face.dv), face.normal)) continue;
             p.area += a;
             patch_of_[f][i] = index;
           }
@@ -166,7 +163,7 @@ AnyRadiosity::AnyRadiosity(ClRuntime& runtime, const Scene& scene, const std::ve
         for (int iv = bv * kv; iv < std::min((bv + 1) * kv, w.nv); ++iv)
           for (int iu = bu * ku; iu < std::min((bu + 1) * ku, w.nu); ++iu) {
             const std::size_t i = static_cast<std::size_t>(iv) * static_cast<std::size_t>(w.nu) + static_cast<std::size_t>(iu);
-            const double a = cell_area_[workplane_face_].empty() ? w.du * w.dv : cell_area_[workplane_face_][i];
+            const double a = cell_area(workplane_face_, i);
             if (!(a > 0.0)) continue;
             su += a * (iu + 0.5) * w.du;
             sv += a * (iv + 0.5) * w.dv;

@@ -42,11 +42,11 @@ struct AnyRadiosityRun {
 
 class AnyRadiosity {
  public:
-  /// `cell_area`: per face, each cell's part area (empty: every cell whole).
+  /// `parts`: per face, each cell's part (cell_parts(); empty: every cell whole).
   /// `balance_closure` false keeps the exchange as the device computed it (tests of the raw
   /// form factors); the solver always balances.
   AnyRadiosity(ClRuntime& runtime, const Scene& scene, const std::vector<SceneFace>& faces,
-               const std::vector<std::vector<double>>& cell_area, const Occluders& occluders, bool balance_closure = true);
+               const std::vector<std::vector<CellPart>>& parts, const Occluders& occluders, bool balance_closure = true);
 
   /// One update from the flat direct texel values (initial lux, face order).
   void run(const std::vector<float>& direct_lux, AnyRadiosityRun& out) const;
@@ -59,7 +59,7 @@ class AnyRadiosity {
 
  private:
   std::vector<SceneFace> faces_;
-  std::vector<std::vector<double>> cell_area_;
+  std::vector<std::vector<CellPart>> parts_;
   std::vector<std::size_t> first_texel_;     // per face, in the flat texel list
   std::vector<std::vector<int>> patch_of_;   // per face, per texel: its patch (-1: absent or none)
   std::vector<AnyPatch> patches_;
@@ -78,7 +78,7 @@ class AnyRadiosity {
   double setup_ms_ = 0.0;
 
   double cell_area(std::size_t f, std::size_t i) const {
-    return cell_area_[f].empty() ? faces_[f].du * faces_[f].dv : cell_area_[f][i];
+    return parts_[f].empty() ? faces_[f].du * faces_[f].dv : parts_[f][i].area_m2;
   }
 };
 

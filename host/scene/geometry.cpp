@@ -140,13 +140,12 @@ bool covered(std::vector<std::array<double, 2>> intervals, double lo, double hi,
 // way round as the box's sides (both keep their inside to the left: `same_way`), another box's
 // sides run the other way.
 bool side_against(const std::vector<Vec2>& boundary, const Vec2& a, const Vec2& b, bool same_way, double tol) {
-  const std::vector<Vec2>& room = boundary;
   const double len = dist(a, b);
   const double ux = (b[0] - a[0]) / len, uy = (b[1] - a[1]) / len;
   std::vector<std::array<double, 2>> spans;
-  for (std::size_t k = 0; k < room.size(); ++k) {
-    const Vec2& p = room[k];
-    const Vec2& q = room[(k + 1) % room.size()];
+  for (std::size_t k = 0; k < boundary.size(); ++k) {
+    const Vec2& p = boundary[k];
+    const Vec2& q = boundary[(k + 1) % boundary.size()];
     // Parallel or antiparallel as asked, and both ends on the side's line.
     const double wl = dist(p, q);
     const double wx = (q[0] - p[0]) / wl, wy = (q[1] - p[1]) / wl;
@@ -451,21 +450,29 @@ long double texel_count_of(const std::vector<std::array<double, 2>>& extents, do
 }
 
 std::vector<SceneFace> scene_faces(const Scene& s) {
-  if (!(texel_count_of(scene_face_extents(s), s.texel_size) <= static_cast<long double>(k_max_texels)))
+  std::vector<SceneFace> faces = face_geometry(s);
+  long double texels = 0.0L;
+  for (const SceneFace& f : faces) texels += cells_along(f.size_u, s.texel_size) * cells_along(f.size_v, s.texel_size);
+  if (!(texels <= static_cast<long double>(k_max_texels)))
     throw InputError((s.name.empty() ? std::string("scene") : s.name) + ": /texel_size: the faces exceed the limit of " +
                      std::to_string(k_max_texels) + " texels");
-  std::vector<SceneFace> faces = face_geometry(s);
   for (SceneFace& f : faces) {
-    // The contract's texel rule, as make_face_grids applies it.
-    const auto cells = [&](double extent) {  // in double, exactly as texel_grid.cpp counts
-      return std::max(1, static_cast<int>(std::ceil(extent / s.texel_size - 1e-6)));
-    };
-    f.nu = cells(f.size_u);
-    f.nv = cells(f.size_v);
+    // The contract's texel rule, as make_face_grids applies it (finite here: within the budget).
+    f.nu = static_cast<int>(cells_along(f.size_u, s.texel_size));
+    f.nv = static_cast<int>(cells_along(f.size_v, s.texel_size));
     f.du = f.size_u / f.nu;
     f.dv = f.size_v / f.nv;
   }
   return faces;
+}
+
+std::vector<CellPart> cell_parts(const SceneFace& f) {
+  std::vector<CellPart> parts;
+  if (f.whole_rectangle()) return parts;
+  parts.reserve(f.texel_count());
+  for (int iv = 0; iv < f.nv; ++iv)
+    for (int iu = 0; iu < f.nu; ++iu) parts.push_back(cell_part(f, iu, iv));
+  return parts;
 }
 
 }  // namespace luxgrid

@@ -62,6 +62,23 @@ bool Occluders::item_blocks(int k, const Vec3& a, const Vec3& b) const {
   return s >= 0.0 && s <= 1.0 && t * len > k_eps && (1.0 - t) * len > k_eps;
 }
 
+bool Occluders::inside_box(const Vec3& p) const {
+  if (boxes.empty()) return false;
+  const int ix = std::clamp(static_cast<int>(std::floor((p[0] - x0) / cell)), 0, nx - 1);
+  const int iy = std::clamp(static_cast<int>(std::floor((p[1] - y0) / cell)), 0, ny - 1);
+  const std::size_t c = static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(ix);
+  for (int i = cell_start[c]; i < cell_start[c + 1]; ++i) {
+    const int k = cell_items[static_cast<std::size_t>(i)];
+    if (k < 0) continue;
+    const Box& o = boxes[static_cast<std::size_t>(k)];
+    const double rx = p[0] - o.centre[0], ry = p[1] - o.centre[1];
+    if (std::abs(o.cos_z * rx + o.sin_z * ry) < o.half[0] && std::abs(-o.sin_z * rx + o.cos_z * ry) < o.half[1] &&
+        std::abs(p[2] - o.centre[2]) < o.half[2])
+      return true;
+  }
+  return false;
+}
+
 bool Occluders::blocked(const Vec3& a, const Vec3& b) const {
   if (empty()) return false;
   // Walk the grid cells the segment's floor-plan projection crosses (Amanatides and Woo).

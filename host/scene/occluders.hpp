@@ -36,6 +36,9 @@ struct Occluders {
   bool blocked(const Vec3& a, const Vec3& b) const;
   /// The same test for item k alone (a box for k >= 0, a wall for k < 0).
   bool item_blocks(int k, const Vec3& a, const Vec3& b) const;
+  /// Whether p lies strictly inside a box (the grid cell under p lists the candidates; the
+  /// host twin of lg_in_a_box in kernels/occlusion.h).
+  bool inside_box(const Vec3& p) const;
 };
 
 /// Whether a counter-clockwise outline is convex (collinear vertices allowed).

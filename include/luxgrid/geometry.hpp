@@ -88,6 +88,8 @@ struct CellPart {
   bool present() const { return area_m2 > 0.0; }
 };
 CellPart cell_part(const SceneFace& face, int iu, int iv);
+/// Every cell's part of a face, v-major; empty when the face is its whole rectangle.
+std::vector<CellPart> cell_parts(const SceneFace& face);
 
 /// Every face of a validated scene: the room's (box: floor, ceiling, wall_x0, wall_x1, wall_y0,
 /// wall_y1, workplane, the box room's grids exactly; outline: floor, ceiling, wall_0 ..
