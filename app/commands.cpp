@@ -11,6 +11,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <iomanip>
 #include <iostream>
 #include <mutex>
@@ -113,6 +114,43 @@ void print_table(const Results& r, const std::string& outdir, const KernelBuildI
   std::printf("  results: %s\n", outdir.c_str());
 }
 
+// Areas, observers and the compliance table (contract, "Calculation areas, cylindrical
+// illuminance and glare").
+void print_design_checks(const Results& r) {
+  for (const AreaResult& a : r.areas) {
+    std::printf("  area %-14s Em %.1f lx, Emin %.1f, U0 %.2f; Ez %.1f lx, U0z %.2f, Ez/Eh %.2f (%zu points, %d x %d, p %.2f m)\n",
+                a.name.c_str(), a.Em, a.Emin, a.U0, a.Ez, a.U0z, a.modelling, a.points.size(), a.nx, a.ny, a.spacing_m);
+    if (a.surrounding.present)
+      std::printf("       %-14s surrounding: Em %.1f lx, U0 %.2f (%zu points)\n", "", a.surrounding.Em, a.surrounding.U0,
+                  a.surrounding.points.size());
+  }
+  for (const ObserverResult& o : r.observers) {
+    if (o.ugr) {
+      std::printf("  observer %-10s UGR %.1f at azimuth %.0f deg%s (Lb %.1f cd/m2, %zu luminaires in view)\n", o.name.c_str(),
+                  *o.ugr, o.azimuth_deg, o.all_azimuths ? " (worst of 24)" : "", o.background_cd_m2, o.terms.size());
+    } else {
+      std::printf("  observer %-10s UGR: %s\n", o.name.c_str(),
+                  o.terms.empty() ? "no luminaire in the field of view (below any limit)" : "unbounded (no background luminance)");
+    }
+    for (const std::string& w : o.warnings) std::printf("    warning: %s\n", w.c_str());
+  }
+  if (r.compliance.empty()) return;
+  std::printf("  compliance (EN 12464-1):\n");
+  std::printf("    %-28s %10s %10s  %s\n", "item", "required", "achieved", "result");
+  for (const ComplianceItem& c : r.compliance) {
+    char req[32], got[32];
+    std::snprintf(req, sizeof req, "%s %.4g", c.relation.c_str(), c.required);
+    if (c.achieved) {
+      std::snprintf(got, sizeof got, "%.4g", *c.achieved);
+    } else {
+      std::snprintf(got, sizeof got, "-");
+    }
+    std::printf("    %-28s %10s %10s  %s%s%s\n", c.item.c_str(), req, got, c.pass ? "PASS" : "FAIL", c.note.empty() ? "" : "  ",
+                c.note.c_str());
+  }
+  std::printf("  compliance: %s\n", r.compliant() ? "every item passes" : "FAILED");
+}
+
 int cmd_compute(const ComputeOptions& opt) {
   Progress progress(!opt.quiet);
   Scene scene = load_scene(opt.scene_file);
@@ -121,7 +159,12 @@ int cmd_compute(const ComputeOptions& opt) {
   const Results results = engine.compute();
   write_results(results, outdir);
   print_table(results, outdir, engine.kernel_build());
+  print_design_checks(results);
   for (const std::string& w : results.warnings) std::fprintf(stderr, "luxgrid: warning: %s\n", w.c_str());
+  if (opt.check && !results.compliant()) {
+    std::fprintf(stderr, "luxgrid: compliance check failed (--check)\n");
+    return 3;
+  }
   return 0;
 }
 
@@ -147,8 +190,24 @@ int cmd_devices() {
   return 0;
 }
 
+// --shr takes exactly the two spacings of the CIE tables (docs/glare.md).
+double parse_shr(const std::string& text) {
+  if (text.empty()) return 1.0;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() && *end == '\0' && (v == 0.25 || v == 1.0)) return v;
+  throw InputError("--shr must be 0.25 or 1 (the spacings of the CIE tables), got '" + text + "'");
+}
+
 int cmd_photometry(const PhotometryOptions& opt) {
+  if (!opt.shr.empty() && !opt.ugr_table) throw InputError("--shr needs --ugr-table");
+  const double shr = parse_shr(opt.shr);
   const Photometry p = read_photometry_file(opt.file);
+  if (opt.ugr_table) {
+    const UgrTable t = ugr_table(p, shr);
+    std::cout << (opt.json ? ugr_table_to_json(t) : ugr_table_to_text(t)) << "\n";
+    return 0;
+  }
   std::cout << (opt.json ? photometry_to_json(p) : photometry_to_text(p)) << "\n";
   return 0;
 }
@@ -161,6 +220,9 @@ void register_commands(CommandLine& cl) {
   auto* photometry = app.add_subcommand("photometry", "Print what an IES or EULUMDAT file holds");
   photometry->add_option("FILE", cl.photometry.file, "IES (.ies) or EULUMDAT (.ldt) file")->required();
   photometry->add_flag("--json", cl.photometry.json, "Print the JSON object of docs/formats.md");
+  photometry->add_flag("--ugr-table", cl.photometry.ugr_table,
+                       "Print the CIE 190 UGR table (uncorrected, 1000 lm) instead, see docs/glare.md");
+  photometry->add_option("--shr", cl.photometry.shr, "Spacing-to-height ratio of the UGR table: 0.25 or 1 (default 1)");
 
   ComputeOptions& c = cl.compute;
   auto* compute = app.add_subcommand("compute", "Compute a scene and write the result files");
@@ -170,6 +232,7 @@ void register_commands(CommandLine& cl) {
   compute->add_flag("--direct-only", c.direct_only, "Direct illuminance only (every indirect figure 0)");
   compute->add_option("--indirect", c.indirect, "Override the scene's indirect mode")->check(CLI::IsMember({"basic", "radiosity"}));
   compute->add_flag("-q,--quiet", c.quiet, "No progress indication on stderr");
+  compute->add_flag("--check", c.check, "Exit with status 3 when an item of the compliance table fails (EN 12464-1 checks)");
 
   register_bench_command(app, cl.bench);
   register_sweep_command(app, cl.sweep);

@@ -12,6 +12,9 @@ namespace luxgrid::cli {
 struct PhotometryOptions {
   std::string file;
   bool json = false;
+  bool ugr_table = false;
+  /// Kept as text and checked by the command, so that a bad value is one "luxgrid: error:" line.
+  std::string shr;
 };
 
 struct ComputeOptions {
@@ -21,6 +24,7 @@ struct ComputeOptions {
   bool direct_only = false;
   std::string indirect;
   bool quiet = false;
+  bool check = false;  ///< exit 3 when a compliance item fails
 };
 
 /// The parser and every subcommand's options: one object owned by main(), no globals.

@@ -167,7 +167,11 @@ typedef struct {
   lg_int pad0;
 } lg_lid;
 
-/* One sensor: a point with its own normal. */
+/* One sensor: a point with its own normal, or (normal.w = LG_SENSOR_CYLINDRICAL, normal.xyz
+ * zero) a very small vertical cylinder: its mean illuminance over the curved surface, where
+ * light of normal illuminance E_n arriving at an angle theta from the vertical counts
+ * E_n sin(theta) / pi (CIE e-ILV 17-21-055). */
+#define LG_SENSOR_CYLINDRICAL 1
 typedef struct {
   lg_float4 position;
   lg_float4 normal;

@@ -324,12 +324,46 @@ __kernel void lg_rad_exchange_any(__global const lg_any_patch* P, const int n, L
   G[(size_t)j * (size_t)n + (size_t)i] = value;
 }
 
-/* K (column-major, m points x n patches): F from each point to each patch, with visibility. */
+/* The cylindrical twin of lg_any_point_to_patch: the mean irradiance of a very small vertical
+ * cylinder at p per unit exitance of q, (1 / pi) int sin(theta) / pi cos(theta_q) / r^2 dA
+ * (theta from the vertical), by a Gauss-Legendre rule over the rectangle that is finer the
+ * nearer the patch (2 x 2 beyond 3 sizes, up to 8 x 8); the same visibility and share. */
+inline float lg_any_point_to_patch_cylinder(float3 p, const lg_any_patch q, LG_ANY_OCC_PARAMS) {
+  const float3 c0 = q.corner.xyz - p;
+  if (fabs(dot(q.normal.xyz, c0)) < 1e-5f) return 0.0f;
+  const float3 centre = q.corner.xyz + 0.5f * (q.u.xyz + q.v.xyz);
+  if (dot(q.normal.xyz, p - centre) <= 0.0f) return 0.0f; /* behind the patch */
+  const float size = fmax(length(q.u.xyz), length(q.v.xyz));
+  const float dist = length(centre - p);
+  const int m = clamp((int)ceil(6.0f * size / fmax(dist, 1e-6f)), 2, 8);
+  const float area = length(cross(q.u.xyz, q.v.xyz));
+  float sum = 0.0f;
+  for (int s = 0; s < m; ++s)
+    for (int t = 0; t < m; ++t) {
+      /* Midpoint rule on m x m sub-rectangles: simple, and m grows as the patch nears. */
+      const float3 x = c0 + ((s + 0.5f) / m) * q.u.xyz + ((t + 0.5f) / m) * q.v.xyz;
+      const float r2 = dot(x, x);
+      if (r2 <= 0.0f) continue;
+      const float inv_r = rsqrt(r2);
+      const float cos_q = -dot(q.normal.xyz, x) * inv_r;
+      if (cos_q <= 0.0f) continue;
+      const float dz = x.z * inv_r;
+      sum += sqrt(fmax(0.0f, 1.0f - dz * dz)) * cos_q / r2;
+    }
+  if (sum <= 0.0f) return 0.0f;
+  if (lg_segment_blocked(p, centre, occ, boxes, walls, cell_start, cell_items)) return 0.0f;
+  return sum * area / (float)(m * m) * M_1_PI_F * M_1_PI_F * q.v.w;
+}
+
+/* K (column-major, m points x n patches): F from each point to each patch, with visibility;
+ * a point whose normal.w is LG_SENSOR_CYLINDRICAL gathers as a cylinder. */
 __kernel void lg_rad_gather_any(__global const float4* position, __global const float4* normal, const int m,
                                 __global const lg_any_patch* P, const int n, LG_ANY_OCC_PARAMS, __global float* K) {
   const int p = (int)get_global_id(0), j = (int)get_global_id(1);
   if (p >= m || j >= n) return;
   K[(size_t)j * (size_t)m + (size_t)p] =
-      lg_any_point_to_patch(position[p].xyz, normal[p].xyz, P[j], occ, boxes, walls, cell_start, cell_items);
+      normal[p].w == (float)LG_SENSOR_CYLINDRICAL
+          ? lg_any_point_to_patch_cylinder(position[p].xyz, P[j], occ, boxes, walls, cell_start, cell_items)
+          : lg_any_point_to_patch(position[p].xyz, normal[p].xyz, P[j], occ, boxes, walls, cell_start, cell_items);
 }
 #endif

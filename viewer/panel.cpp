@@ -195,6 +195,70 @@ void draw_basic_method(const ViewerState& state) {
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("%d luminaires, %.0f lm", r.luminaire_count, r.luminaire_lumens);
 }
 
+// EN 12464-1: the selected observer's UGR, the areas' figures and the compliance table, live
+// with every update (the engine evaluates them with the texels).
+void draw_design_checks(ViewerState& state) {
+  if (!state.results) return;
+  const Results& r = *state.results;
+  if (!r.observers.empty()) {
+    state.selected_observer = std::clamp(state.selected_observer, 0, static_cast<int>(r.observers.size()) - 1);
+    const ObserverResult& o = r.observers[static_cast<std::size_t>(state.selected_observer)];
+    ImGui::SetNextItemWidth(-1.0f);
+    if (ImGui::BeginCombo("##observer", o.name.c_str())) {
+      for (std::size_t i = 0; i < r.observers.size(); ++i)
+        if (ImGui::Selectable(r.observers[i].name.c_str(), static_cast<int>(i) == state.selected_observer))
+          state.selected_observer = static_cast<int>(i);
+      ImGui::EndCombo();
+    }
+    if (o.ugr) {
+      ImGui::Text("UGR %.1f at %.0f deg%s", *o.ugr, o.azimuth_deg, o.all_azimuths ? " (worst of 24)" : "");
+    } else {
+      ImGui::Text("UGR: %s", o.terms.empty() ? "no luminaire in view" : "unbounded (Lb = 0)");
+    }
+    ImGui::TextDisabled("Lb %.1f cd/m2, %zu luminaires in view", o.background_cd_m2, o.terms.size());
+    for (const std::string& w : o.warnings) ImGui::TextWrapped("%s", w.c_str());
+  }
+  if (!r.areas.empty() && ImGui::BeginTable("areas", 5, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingStretchProp)) {
+    for (const char* h : {"area", "Em lx", "U0", "Ez lx", "Ez/Eh"}) ImGui::TableSetupColumn(h);
+    ImGui::TableHeadersRow();
+    for (const AreaResult& a : r.areas) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(a.name.c_str());
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("%zu points (%d x %d, p %.2f m) at %.2f m; Emin %.1f lx", a.points.size(), a.nx, a.ny, a.spacing_m,
+                          a.height, a.Emin);
+      ImGui::TableNextColumn();
+      ImGui::Text("%.1f", a.Em);
+      ImGui::TableNextColumn();
+      ImGui::Text("%.2f", a.U0);
+      ImGui::TableNextColumn();
+      ImGui::Text("%.1f", a.Ez);
+      ImGui::TableNextColumn();
+      ImGui::Text("%.2f", a.modelling);
+    }
+    ImGui::EndTable();
+  }
+  if (!r.compliance.empty() && ImGui::BeginTable("compliance", 4, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingStretchProp)) {
+    for (const char* h : {"item", "required", "achieved", ""}) ImGui::TableSetupColumn(h);
+    ImGui::TableHeadersRow();
+    for (const ComplianceItem& c : r.compliance) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(c.item.c_str());
+      if (!c.note.empty() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", c.note.c_str());
+      ImGui::TableNextColumn();
+      ImGui::Text("%s %.4g", c.relation.c_str(), c.required);
+      ImGui::TableNextColumn();
+      if (c.achieved) ImGui::Text("%.4g", *c.achieved);
+      else ImGui::TextUnformatted("-");
+      ImGui::TableNextColumn();
+      ImGui::TextColored(c.pass ? ImVec4(0.4f, 0.9f, 0.4f, 1.0f) : ImVec4(1.0f, 0.4f, 0.4f, 1.0f), "%s", c.pass ? "PASS" : "FAIL");
+    }
+    ImGui::EndTable();
+  }
+}
+
 }  // namespace
 
 PanelActions draw_panel(ViewerState& state, float x, float width, float height) {
@@ -213,6 +277,9 @@ PanelActions draw_panel(ViewerState& state, float x, float width, float height) 
   ImGui::Separator();
   draw_legend(state);
   if (ImGui::CollapsingHeader("Basic Method", ImGuiTreeNodeFlags_DefaultOpen)) draw_basic_method(state);
+  if (state.results && (!state.results->observers.empty() || !state.results->areas.empty() || !state.results->compliance.empty()) &&
+      ImGui::CollapsingHeader("EN 12464-1 checks", ImGuiTreeNodeFlags_DefaultOpen))
+    draw_design_checks(state);
   if (ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) draw_display(state, actions);
   if (ImGui::CollapsingHeader("Luminaires", ImGuiTreeNodeFlags_DefaultOpen)) draw_luminaires(state, actions);
   if (ImGui::CollapsingHeader("Timings", ImGuiTreeNodeFlags_DefaultOpen)) draw_timings(state);

@@ -31,6 +31,7 @@ struct ViewerState {
   bool auto_contour_step = true;   ///< isolux step = the legend's tick step
   OrbitCamera camera;
   int selected = -1;               ///< luminaire index, -1 none
+  int selected_observer = 0;       ///< the observer whose UGR the panel shows
 
   std::string save_path;
   std::string save_message;

@@ -1,4 +1,5 @@
 #include "host/direct/direct_engine.hpp"
+#include "host/scene/probe.hpp"
 
 #include <luxgrid/error.hpp>
 #include <luxgrid/geometry.hpp>
@@ -362,7 +363,7 @@ void DirectEngine::set_sensors(const std::vector<Sensor>& sensors) {
   for (const auto& s : sensors) {
     lg_sensor d{};
     d.position = to_float4(s.position[0], s.position[1], s.position[2]);
-    d.normal = to_float4(s.normal[0], s.normal[1], s.normal[2]);
+    d.normal = to_float4(s.normal[0], s.normal[1], s.normal[2], is_cylindrical(s) ? LG_SENSOR_CYLINDRICAL : 0);
     sensors_.push_back(d);
   }
   if (sensors_.empty()) return;

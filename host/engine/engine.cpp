@@ -14,6 +14,7 @@
 #include "host/cl/cl_runtime.hpp"
 #include "host/direct/direct_engine.hpp"
 #include "host/direct/direct_reference.hpp"
+#include "host/engine/design_checks.hpp"
 #include "host/indirect/basic_method.hpp"
 #include "host/indirect/indirect_solver.hpp"
 #include "host/indirect/radiosity.hpp"
@@ -118,6 +119,10 @@ struct Engine::Impl {
   std::vector<double> distribution_lumens;       // per distribution, integrated once
   std::vector<double> luminaire_lumens;          // per luminaire, after scaling (initial)
   std::unique_ptr<detail::DirectEngine> direct;
+  // The scene's sensors, then the design checks' probes: one list for the direct kernels and
+  // the indirect gathers.
+  std::unique_ptr<detail::DesignChecks> checks;
+  std::vector<Sensor> probes;
   detail::BasicMethodSystem system;
   std::map<std::string, double> reflectance_used;
   std::unique_ptr<detail::IndirectSolver> indirect;
@@ -132,6 +137,9 @@ struct Engine::Impl {
     geometry_key = scene_geometry_key(scene);
     bands = {scene.workplane_height, scene.effective_luminaire_plane_height()};
     general = !scene.is_empty_box();
+    checks = std::make_unique<detail::DesignChecks>(scene);
+    probes = scene.sensors;
+    probes.insert(probes.end(), checks->probes().begin(), checks->probes().end());
     if (!general) grids = make_face_grids(scene.room, bands.workplane_height, scene.texel_size);
 
     for (const auto& l : scene.luminaires) {
@@ -181,13 +189,14 @@ struct Engine::Impl {
       }
       detail::OccludedGeometry geometry = detail::make_occluded_geometry(scene, general_faces, general_parts);
       if (effective_mode(scene, options))
-        any_radiosity = std::make_unique<detail::AnyRadiosity>(runtime, scene, general_faces, general_parts, geometry.occluders);
+        any_radiosity = std::make_unique<detail::AnyRadiosity>(runtime, scene, general_faces, general_parts,
+                                                               geometry.occluders, true, &probes);
       direct = std::make_unique<detail::DirectEngine>(runtime, std::move(geometry), distributions, entries);
     } else {
       direct = std::make_unique<detail::DirectEngine>(runtime, grids, bands.workplane_height, bands.luminaire_plane_height,
                                                        distributions, entries);
     }
-    direct->set_sensors(scene.sensors);
+    direct->set_sensors(probes);
     upload_luminaires();
     if (general) {
       const Reflectances& r = scene.reflectance;
@@ -200,7 +209,7 @@ struct Engine::Impl {
     system = detail::basic_method_system({scene.room.length, scene.room.width, scene.room.height, bands.workplane_height,
                                           bands.luminaire_plane_height});
     const std::array<double, k_surface_count> reflectance = resolve_reflectances();
-    const detail::IndirectGeometry geometry{&grids, bands, &system, &scene.sensors};
+    const detail::IndirectGeometry geometry{&grids, bands, &system, &probes};
     const std::optional<IndirectMode> mode = effective_mode(scene, options);
     if (!mode) {
       indirect = detail::make_direct_only(geometry);
@@ -371,7 +380,7 @@ struct Engine::Impl {
     fill_workplane_metrics(res);
     // Utilance: a ratio of initial fluxes (CIE 52), so without the maintenance factor.
     res.utilance = res.luminaire_lumens > 0 ? wp.mean_lux * wp.area_m2 / mf / res.luminaire_lumens : 0.0;
-    std::vector<double> sensor_indirect(scene.sensors.size(), 0.0);
+    std::vector<double> sensor_indirect(probes.size(), 0.0);
     if (any_radiosity)
       for (std::size_t i = 0; i < sensor_indirect.size(); ++i) sensor_indirect[i] = mf * rad.sensor_indirect_lux[i];
     fill_sensors(res, sensor_indirect);
@@ -406,6 +415,7 @@ struct Engine::Impl {
     }
   }
 
+  // The scene's sensors, then the design checks from the other probes (maintained values).
   void fill_sensors(Results& res, const std::vector<double>& sensor_indirect) const {
     for (std::size_t i = 0; i < scene.sensors.size(); ++i) {
       SensorResult sr;
@@ -414,6 +424,14 @@ struct Engine::Impl {
       sr.indirect_lux = sensor_indirect[i];
       res.sensors.push_back(sr);
     }
+    const std::size_t first = scene.sensors.size();
+    if (probes.size() == first && scene.areas.empty() && scene.observers.empty() && !scene.walls_ceiling_check) return;
+    std::vector<double> direct_lux, indirect_lux;
+    for (std::size_t i = first; i < probes.size(); ++i) {
+      direct_lux.push_back(scene.maintenance_factor * last_run.sensor_lux[i]);
+      indirect_lux.push_back(sensor_indirect[i]);
+    }
+    checks->evaluate(scene, direct_lux, indirect_lux, res);
   }
 
   void fill_timing(Results& res, double solve_ms, double gather_ms, Clock::time_point t0) const {

@@ -1,5 +1,6 @@
 #include "host/indirect/form_factors.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -169,6 +170,36 @@ double point_to_rectangle_ff(const Vec3& point, const Vec3& normal, const AxisRe
     sum += gamma * dot(n, c) / cl;
   }
   return std::fabs(sum) / (2.0 * k_pi);
+}
+
+}  // namespace luxgrid::detail
+
+namespace luxgrid::detail {
+
+double point_to_rectangle_cylinder(const Vec3& point, const AxisRect& rect) {
+  const int a = rect.axis, iu = (a + 1) % 3, iv = (a + 2) % 3;
+  const double h = rect.coord - point[static_cast<std::size_t>(a)];
+  const double su = rect.u.length(), sv = rect.v.length();
+  if (std::fabs(h) < 1e-9 || !(su > 0.0) || !(sv > 0.0)) return 0.0;
+  // Distance from the point to the rectangle's centre sets the rule's resolution.
+  const double cu = 0.5 * (rect.u.lo + rect.u.hi) - point[static_cast<std::size_t>(iu)];
+  const double cv = 0.5 * (rect.v.lo + rect.v.hi) - point[static_cast<std::size_t>(iv)];
+  const double dist = std::sqrt(h * h + cu * cu + cv * cv);
+  const int m = std::clamp(static_cast<int>(std::ceil(8.0 * std::max(su, sv) / dist)), 2, 16);
+  double sum = 0.0;
+  for (int s = 0; s < m; ++s)
+    for (int t = 0; t < m; ++t) {
+      Vec3 x{};
+      x[static_cast<std::size_t>(a)] = h;
+      x[static_cast<std::size_t>(iu)] = rect.u.lo + (s + 0.5) * su / m - point[static_cast<std::size_t>(iu)];
+      x[static_cast<std::size_t>(iv)] = rect.v.lo + (t + 0.5) * sv / m - point[static_cast<std::size_t>(iv)];
+      const double r2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
+      const double r = std::sqrt(r2);
+      const double cos_r = std::fabs(h) / r;
+      const double sin_theta = std::sqrt(std::max(0.0, 1.0 - x[2] * x[2] / r2));
+      sum += sin_theta * cos_r / r2;
+    }
+  return sum * su * sv / (m * m) / (k_pi * k_pi);
 }
 
 }  // namespace luxgrid::detail

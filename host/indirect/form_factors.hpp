@@ -76,4 +76,11 @@ struct AxisRect {
 double point_to_rectangle_ff(const std::array<double, 3>& point, const std::array<double, 3>& normal,
                              const AxisRect& rect);
 
+/// The cylindrical twin of point_to_rectangle_ff: the mean irradiance over the curved surface
+/// of a very small vertical cylinder at `point` per unit exitance of the (two-sided, Lambertian)
+/// rectangle, (1 / pi) int sin(theta) / pi cos(theta_r) / r^2 dA with theta from the vertical.
+/// A midpoint rule on m x m sub-rectangles, m growing as the rectangle nears (2 to 16); 0 for
+/// a point in the rectangle's plane.
+double point_to_rectangle_cylinder(const std::array<double, 3>& point, const AxisRect& rect);
+
 }  // namespace luxgrid::detail

@@ -1,6 +1,7 @@
 // The radiosity mode's geometry stage and per-update solve + gather
 // (host/indirect/radiosity.hpp, docs/method.md "Radiosity mode").
 #include "host/indirect/radiosity.hpp"
+#include "host/scene/probe.hpp"
 
 #include <luxgrid/error.hpp>
 
@@ -157,12 +158,14 @@ RadiositySolver::RadiositySolver(ClRuntime& runtime, const std::array<FaceGrid, 
     if (P[j].lo[2] >= wp && !(P[j].axis == 2 && P[j].coord() == wp)) workplane_weight_[j] = exact_exchange(P[j], wpp);
   }
 
-  // Sensors: gathered at their own position and normal from every patch in front of them.
+  // Sensors (and the engine's other probes): gathered at their own position and normal, or as
+  // a cylinder, from every patch in front of them.
   for (const Sensor& s : sensors) {
     std::vector<double> row(n, 0.0);
     for (std::size_t j = 0; j < n; ++j) {
       if (std::fabs(s.position[static_cast<std::size_t>(P[j].axis)] - P[j].coord()) < 1e-9) continue;  // its own plane
-      row[j] = point_to_rectangle_ff(s.position, s.normal, P[j].rect());
+      row[j] = is_cylindrical(s) ? point_to_rectangle_cylinder(s.position, P[j].rect())
+                                 : point_to_rectangle_ff(s.position, s.normal, P[j].rect());
     }
     sensor_rows_.push_back(std::move(row));
   }

@@ -1,5 +1,6 @@
 // The radiosity mode in a room of any shape with obstacles (host/indirect/radiosity_any.hpp).
 #include "host/indirect/radiosity_any.hpp"
+#include "host/scene/probe.hpp"
 
 #include <luxgrid/error.hpp>
 
@@ -89,7 +90,7 @@ long long requested_any_patch_count(const Scene& s, const std::vector<SceneFace>
 
 AnyRadiosity::AnyRadiosity(ClRuntime& runtime, const Scene& scene, const std::vector<SceneFace>& faces,
                            const std::vector<std::vector<CellPart>>& parts, const Occluders& occluders,
-                           bool balance_closure)
+                           bool balance_closure, const std::vector<Sensor>* points)
     : faces_(faces), parts_(parts) {
   const auto t0 = Clock::now();
   const double wp = scene.workplane_height, lp = scene.effective_luminaire_plane_height();
@@ -175,11 +176,12 @@ AnyRadiosity::AnyRadiosity(ClRuntime& runtime, const Scene& scene, const std::ve
         normals.push_back(f4(w.normal));
       }
   }
-  for (const Sensor& sensor : scene.sensors) {
+  const std::vector<Sensor>& sensors = points ? *points : scene.sensors;
+  for (const Sensor& sensor : sensors) {
     positions.push_back(f4(sensor.position));
-    normals.push_back(f4(sensor.normal));
+    normals.push_back(f4(sensor.normal, is_cylindrical(sensor) ? LG_SENSOR_CYLINDRICAL : 0));
   }
-  sensors_ = scene.sensors.size();
+  sensors_ = sensors.size();
   points_ = positions.size();
 
   G_.assign(n * n, 0.0f);

@@ -45,8 +45,11 @@ class AnyRadiosity {
   /// `parts`: per face, each cell's part (cell_parts(); empty: every cell whole).
   /// `balance_closure` false keeps the exchange as the device computed it (tests of the raw
   /// form factors); the solver always balances.
+  /// `points`: the points gathered after the working plane (default: the scene's sensors; the
+  /// engine passes its probes, host/scene/probe.hpp).
   AnyRadiosity(ClRuntime& runtime, const Scene& scene, const std::vector<SceneFace>& faces,
-               const std::vector<std::vector<CellPart>>& parts, const Occluders& occluders, bool balance_closure = true);
+               const std::vector<std::vector<CellPart>>& parts, const Occluders& occluders, bool balance_closure = true,
+               const std::vector<Sensor>* points = nullptr);
 
   /// One update from the flat direct texel values (initial lux, face order).
   void run(const std::vector<float>& direct_lux, AnyRadiosityRun& out) const;

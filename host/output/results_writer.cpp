@@ -193,6 +193,28 @@ void write_face_png(const FaceResult& f, const ColorScale& scale, const fs::path
 // ---------------------------------------------------------------------------------------------
 // The result folder.
 
+/// area_<name>.csv (contract): the area's points with E at its height and Ez at ez_height (an
+/// empty Ez where that point lies inside an obstacle). `Ez` null: a surrounding's points.
+void write_points_csv(const std::vector<Vec2>& xy, double z, const std::vector<double>& e, const std::vector<double>* ez,
+                      const fs::path& p) {
+  TextFile file(p);
+  std::string& b = file.buffer();
+  b += "x,y,z,E_lux,Ez_lux\n";
+  for (std::size_t k = 0; k < xy.size(); ++k) {
+    append_coord(b, xy[k][0]);
+    b += ',';
+    append_coord(b, xy[k][1]);
+    b += ',';
+    append_coord(b, z);
+    b += ',';
+    append_double(b, e[k]);
+    b += ',';
+    if (ez && std::isfinite((*ez)[k])) append_double(b, (*ez)[k]);
+    b += '\n';
+  }
+  file.close();
+}
+
 /// Every name a result set in `dir` may hold; anything else in an existing OUTDIR belongs to
 /// the user. A room of any shape names its faces (wall_3, desk-1.top) in its summary.json.
 std::set<std::string> result_file_names(const fs::path& dir) {
@@ -203,9 +225,18 @@ std::set<std::string> result_file_names(const fs::path& dir) {
   if (in) {
     try {
       const nlohmann::json j = nlohmann::json::parse(in);
+      const auto plain = [](const std::string& k) {
+        return k.find('/') == std::string::npos && k.find('\\') == std::string::npos;
+      };
       if (j.is_object() && j.contains("faces") && j["faces"].is_object())
         for (const auto& item : j["faces"].items())
-          if (item.key().find('/') == std::string::npos && item.key().find('\\') == std::string::npos) faces.push_back(item.key());
+          if (plain(item.key())) faces.push_back(item.key());
+      if (j.is_object() && j.contains("areas") && j["areas"].is_object())
+        for (const auto& item : j["areas"].items())
+          if (plain(item.key())) {
+            names.insert("area_" + item.key() + ".csv");
+            names.insert("surrounding_" + item.key() + ".csv");
+          }
     } catch (const nlohmann::json::exception&) {
       // not one of ours: only the fixed names count
     }
@@ -417,6 +448,11 @@ void write_results(const Results& results, const std::string& outdir) {
       write_face_png(fr, scale, add(name + ".png"));
     }
     if (!results.sensors.empty()) write_sensors_csv(results.sensors, add("sensors.csv"));
+    for (const AreaResult& a : results.areas) {
+      write_points_csv(a.points, a.height, a.E_lux, &a.Ez_lux, add("area_" + a.name + ".csv"));
+      if (a.surrounding.present)
+        write_points_csv(a.surrounding.points, a.height, a.surrounding.E_lux, nullptr, add("surrounding_" + a.name + ".csv"));
+    }
 
     const fs::file_status st2 = fs::status(target, ec);
     if (fs::exists(st2) && !fs::is_directory(st2)) throw WriteFailure("it exists and is not a folder");

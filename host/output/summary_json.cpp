@@ -72,6 +72,66 @@ nlohmann::ordered_json summary_object(const Results& r, const ColorScale& scale)
                        {"lux", s.lux()}});
   }
   j["sensors"] = sensors;
+  const auto optional = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
+  if (!r.areas.empty()) {
+    json areas = json::object();
+    for (const AreaResult& a : r.areas) {
+      json o = {{"Em", a.Em},     {"Emin", a.Emin},     {"Emax", a.Emax},       {"U0", a.U0},
+                {"Ez", a.Ez},     {"Ez_min", a.Ez_min}, {"U0z", a.U0z},         {"modelling", a.modelling},
+                {"points", a.points.size()}, {"nx", a.nx}, {"ny", a.ny},         {"spacing_m", a.spacing_m},
+                {"cell_m", {a.dx, a.dy}},    {"height", a.height},               {"ez_height", a.ez_height},
+                {"kind", a.task ? "task" : "area"}};
+      if (a.surrounding.present) {
+        const AreaResult::Surrounding& s = a.surrounding;
+        o["surrounding"] = {{"Em", s.Em},
+                            {"U0", s.U0},
+                            {"required_Em", optional(s.required_Em)},
+                            {"required_U0", s.required_U0},
+                            {"points", s.points.size()},
+                            {"nx", s.nx},
+                            {"ny", s.ny},
+                            {"spacing_m", s.spacing_m}};
+      }
+      areas[a.name] = o;
+    }
+    j["areas"] = areas;
+  }
+  if (!r.observers.empty()) {
+    json observers = json::object();
+    for (const ObserverResult& o : r.observers) {
+      json terms = json::array();
+      for (const UgrTerm& t : o.terms) {
+        json x = {{"luminaire", t.luminaire},
+                  {"luminance_cd_m2", t.luminance_cd_m2},
+                  {"solid_angle_sr", t.solid_angle_sr},
+                  {"position_index", t.position_index},
+                  {"term", t.term}};
+        if (!t.warning.empty()) x["warning"] = t.warning;
+        terms.push_back(std::move(x));
+      }
+      json azimuths = json::array();
+      for (const auto& [az, ugr] : o.azimuths) azimuths.push_back({{"azimuth_deg", az}, {"UGR", optional(ugr)}});
+      observers[o.name] = {{"UGR", optional(o.ugr)},
+                           {"azimuth_deg", o.azimuth_deg},
+                           {"Lb", o.background_cd_m2},
+                           {"position", o.position},
+                           {"all_azimuths", o.all_azimuths},
+                           {"terms", terms},
+                           {"azimuths", azimuths},
+                           {"warnings", o.warnings}};
+    }
+    j["observers"] = observers;
+  }
+  if (!r.compliance.empty()) {
+    json items = json::array();
+    for (const ComplianceItem& c : r.compliance) {
+      json x = {{"item", c.item}, {"required", c.required}, {"achieved", optional(c.achieved)}, {"pass", c.pass},
+                {"relation", c.relation}};
+      if (!c.note.empty()) x["note"] = c.note;
+      items.push_back(std::move(x));
+    }
+    j["compliance"] = items;
+  }
   const SolverReport& sr = r.solver;
   j["solver"] = {{"method", sr.method},
                  {"iterations", sr.iterations},

@@ -26,6 +26,7 @@
 #include <sstream>
 #include <string_view>
 
+#include <luxgrid/areas.hpp>
 #include <luxgrid/geometry.hpp>
 
 #include "host/scene/scene_text.hpp"
@@ -269,6 +270,92 @@ void check_obstacle_placement(const Scene& s, const std::string& where) {
   }
 }
 
+// Areas, observers (contract, "Calculation areas, cylindrical illuminance and glare").
+void check_design_checks(const Scene& s, const std::string& where) {
+  const Room& room = s.room;
+  const std::vector<Vec2> room_polygon = room_outline_ccw(room);
+  const auto outside_room = [&](const Vec2& v) {
+    return !point_in_polygon(room_polygon, v) && distance_to_polygon_boundary(room_polygon, v) > k_touch_tolerance_m;
+  };
+  std::map<std::string, std::size_t> names;
+  for (std::size_t i = 0; i < s.areas.size(); ++i) {
+    const CalculationArea& a = s.areas[i];
+    const std::string p = index_pointer("areas", i);
+    if (a.name.empty() || !usable_as_folder_name(a.name))
+      fail(where, p + "/name", "must be a non-empty name usable in a file name (area_<name>.csv)");
+    if (const auto [it, fresh] = names.emplace(a.name, i); !fresh)
+      fail(where, p + "/name", "\"" + a.name + "\" is already the name of " + index_pointer("areas", it->second));
+    std::string shape = p + "/outline";
+    if (a.rect) {
+      shape = p + "/rect";
+      const auto& r = *a.rect;
+      for (std::size_t k = 0; k < 4; ++k) check_finite(where, shape + "/" + std::to_string(k), r[k]);
+      if (!(r[2] > r[0]) || !(r[3] > r[1]))
+        fail(where, shape, "has zero size: needs x0 < x1 and y0 < y1 (got [" + number(r[0]) + ", " + number(r[1]) + ", " +
+                               number(r[2]) + ", " + number(r[3]) + "])");
+    } else {
+      const OutlineCheck c = check_outline(a.outline);
+      if (!c.ok) fail(where, c.index >= 0 ? shape + "/" + std::to_string(c.index) : shape, c.reason);
+    }
+    const std::vector<Vec2> polygon = a.polygon();
+    for (std::size_t k = 0; k < polygon.size(); ++k) {
+      // The vertices and points along each edge (a non-convex room's notch between two
+      // vertices would otherwise pass).
+      const Vec2& v0 = polygon[k];
+      const Vec2& v1 = polygon[(k + 1) % polygon.size()];
+      for (int t = 0; t < 64; ++t) {
+        const Vec2 q{v0[0] + (v1[0] - v0[0]) * t / 64.0, v0[1] + (v1[1] - v0[1]) * t / 64.0};
+        if (outside_room(q))
+          fail(where, shape, "outside the room (at x = " + number(q[0]) + ", y = " + number(q[1]) + ")");
+      }
+    }
+    check_finite(where, p + "/height", a.height);
+    if (!(a.height >= 0.0 && a.height < room.height))
+      fail(where, p + "/height", "must lie in [0, room height " + number(room.height) + ") (got " + number(a.height) + ")");
+    check_finite(where, p + "/ez_height", a.ez_height);
+    if (!(a.ez_height > 0.0 && a.ez_height < room.height))
+      fail(where, p + "/ez_height",
+           "must lie in (0, room height " + number(room.height) + ") (got " + number(a.ez_height) + ")");
+    check_finite(where, p + "/border", a.border);
+    if (a.border < 0.0) fail(where, p + "/border", "must be >= 0 (got " + number(a.border) + ")");
+    check_finite(where, p + "/surrounding", a.surrounding);
+    if (a.surrounding < 0.0) fail(where, p + "/surrounding", "must be >= 0 (got " + number(a.surrounding) + ")");
+    const AreaRequirements& r = a.requirements;
+    const std::string pr = p + "/requirements";
+    const auto positive = [&](const std::optional<double>& v, const char* key) {
+      if (v && !(std::isfinite(*v) && *v > 0.0)) fail(where, pr + "/" + key, "must be a number > 0 (got " + number(*v) + ")");
+    };
+    const auto fraction = [&](const std::optional<double>& v, const char* key) {
+      if (v && !(*v > 0.0 && *v <= 1.0)) fail(where, pr + "/" + key, "must lie in (0, 1] (got " + number(*v) + ")");
+    };
+    positive(r.Em, "Em");
+    fraction(r.U0, "U0");
+    positive(r.UGR_L, "UGR_L");
+    positive(r.Ez, "Ez");
+    fraction(r.U0z, "U0z");
+    const AreaGrid g = area_grid(s, a);
+    if (g.points.empty())
+      fail(where, a.border > 0.0 ? p + "/border" : shape,
+           g.nx == 0 ? "the border of " + number(a.border) + " m leaves no area"
+                     : "holds no calculation point (the area lies inside an obstacle, or its border leaves none)");
+  }
+  std::map<std::string, std::size_t> observer_names;
+  for (std::size_t i = 0; i < s.observers.size(); ++i) {
+    const Observer& o = s.observers[i];
+    const std::string p = index_pointer("observers", i);
+    if (o.name.empty()) fail(where, p + "/name", "must not be empty");
+    if (const auto [it, fresh] = observer_names.emplace(o.name, i); !fresh)
+      fail(where, p + "/name", "\"" + o.name + "\" is already the name of " + index_pointer("observers", it->second));
+    check_vec3_finite(where, p + "/position", o.position);
+    check_in_room(where, p + "/position", o.position, room, /*strict=*/true);
+    for (std::size_t k = 0; k < s.obstacles.size(); ++k)
+      if (obstacle_signed_distance(s.obstacles[k], o.position) <= 0.0)
+        fail(where, p + "/position",
+             "inside obstacle \"" + s.obstacles[k].name + "\" (" + index_pointer("obstacles", k) + ")");
+    if (o.view_azimuth_deg) check_finite(where, p + "/view_azimuth_deg", *o.view_azimuth_deg);
+  }
+}
+
 void check_rules(const Scene& s, const std::string& where, bool photometry_loaded) {
   if (s.format != k_format)
     fail(where, "/format", "unsupported format \"" + s.format + "\" (expected \"" + k_format + "\")");
@@ -390,6 +477,7 @@ void check_rules(const Scene& s, const std::string& where, bool photometry_loade
     if (!(std::abs(len - 1.0) <= 1e-6))
       fail(where, p + "/normal", "must be a unit vector (length " + number(len) + ")");
   }
+  check_design_checks(s, where);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -554,6 +642,23 @@ class JsonReader {
     out = it->get<double>();
   }
 
+  /// A polygon [[x, y], ...] of at most k_max_outline_vertices vertices (the shape rules are
+  /// validate_scene's, check_outline).
+  std::vector<Vec2> polygon(const json& v, const std::string& pointer) const {
+    const json& points = array(v, pointer, k_max_outline_vertices, "vertices");
+    std::vector<Vec2> out;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const std::string pk = pointer + "/" + std::to_string(k);
+      const json& p = points[k];
+      if (!p.is_array() || p.size() != 2)
+        fail(where_, pk, std::string("expected an array of 2 numbers [x, y], got ") +
+                             (p.is_array() ? "an array of " + std::to_string(p.size()) : std::string(p.type_name())));
+      out.push_back({number(p[0], pk + "/0"), number(p[1], pk + "/1")});
+    }
+    if (out.empty()) fail(where_, pointer, "needs 3 to 64 vertices (got 0)");
+    return out;
+  }
+
   /// Checks the size before anything iterates over it.
   const json& array(const json& v, const std::string& pointer, std::size_t limit, const char* what) const {
     if (!v.is_array()) fail(where_, pointer, std::string("expected an array, got ") + v.type_name());
@@ -581,6 +686,88 @@ std::string default_name(const std::string& file_name) {
   return usable_as_folder_name(stem) ? stem : "scene";
 }
 
+// Areas, observers and walls_ceiling_check (contract, "Calculation areas, cylindrical
+// illuminance and glare"): the types here, the rules in check_design_checks.
+void read_design_checks(const json& doc, Scene& s, const JsonReader& in, const std::string& where) {
+  if (const auto it = doc.find("areas"); it != doc.end()) {
+    const json& areas = in.array(*it, "/areas", k_max_areas, "areas");
+    for (std::size_t i = 0; i < areas.size(); ++i) {
+      const std::string p = index_pointer("areas", i);
+      const json& j = areas[i];
+      in.object(j, p, {"name", "kind", "rect", "outline", "height", "border", "ez_height", "surrounding", "requirements"});
+      CalculationArea a;
+      a.name = in.string(in.required(j, p, "name"), p + "/name");
+      a.height = s.workplane_height;
+      if (const auto k = j.find("kind"); k != j.end()) {
+        const std::string kind = in.string(*k, p + "/kind");
+        if (kind != "task" && kind != "area")
+          fail(where, p + "/kind", "must be \"task\" or \"area\" (got \"" + kind + "\")");
+        a.task = kind == "task";
+      }
+      const auto rect = j.find("rect");
+      const auto outline = j.find("outline");
+      if ((rect == j.end()) == (outline == j.end()))
+        fail(where, p, "needs exactly one of \"rect\" [x0, y0, x1, y1] and \"outline\" [[x, y], ...]");
+      if (rect != j.end()) {
+        if (!rect->is_array() || rect->size() != 4)
+          fail(where, p + "/rect", "expected an array of 4 numbers [x0, y0, x1, y1]");
+        std::array<double, 4> r{};
+        for (std::size_t k = 0; k < 4; ++k) r[k] = in.number((*rect)[k], p + "/rect/" + std::to_string(k));
+        a.rect = r;
+      } else {
+        a.outline = in.polygon(*outline, p + "/outline");
+      }
+      in.number_if(j, p, "height", a.height);
+      in.number_if(j, p, "border", a.border);
+      in.number_if(j, p, "ez_height", a.ez_height);
+      if (const auto sr = j.find("surrounding"); sr != j.end()) {
+        if (!a.task) fail(where, p + "/surrounding", "only an area of kind \"task\" has an immediate surrounding");
+        a.surrounding = in.number(*sr, p + "/surrounding");
+      }
+      if (const auto rq = j.find("requirements"); rq != j.end()) {
+        const std::string pr = p + "/requirements";
+        if (!rq->is_object()) fail(where, pr, std::string("expected an object, got ") + rq->type_name());
+        for (auto r = rq->begin(); r != rq->end(); ++r) {
+          const std::string pk = pr + "/" + scene_text::pointer_token(r.key());
+          std::optional<double>* slot = r.key() == "Em"      ? &a.requirements.Em
+                                        : r.key() == "U0"    ? &a.requirements.U0
+                                        : r.key() == "UGR_L" ? &a.requirements.UGR_L
+                                        : r.key() == "Ez"    ? &a.requirements.Ez
+                                        : r.key() == "U0z"   ? &a.requirements.U0z
+                                                             : nullptr;
+          if (!slot) fail(where, pk, "unknown requirement (expected one of Em, U0, UGR_L, Ez, U0z)");
+          *slot = in.number(r.value(), pk);
+        }
+      }
+      s.areas.push_back(std::move(a));
+    }
+  }
+  if (const auto it = doc.find("observers"); it != doc.end()) {
+    const json& observers = in.array(*it, "/observers", k_max_observers, "observers");
+    for (std::size_t i = 0; i < observers.size(); ++i) {
+      const std::string p = index_pointer("observers", i);
+      const json& j = observers[i];
+      in.object(j, p, {"name", "position", "view_azimuth_deg"});
+      Observer o;
+      o.name = in.string(in.required(j, p, "name"), p + "/name");
+      o.position = in.vec3(in.required(j, p, "position"), p + "/position");
+      const json& az = in.required(j, p, "view_azimuth_deg");
+      if (az.is_number()) {
+        o.view_azimuth_deg = az.get<double>();
+      } else if (!(az.is_string() && az.get<std::string>() == "all")) {
+        fail(where, p + "/view_azimuth_deg",
+             std::string("must be a number (degrees, 0 = +x, 90 = +y) or \"all\", got ") +
+                 (az.is_string() ? "\"" + az.get<std::string>() + "\"" : std::string(az.type_name())));
+      }
+      s.observers.push_back(std::move(o));
+    }
+  }
+  if (const auto it = doc.find("walls_ceiling_check"); it != doc.end()) {
+    if (!it->is_boolean()) fail(where, "/walls_ceiling_check", "must be true or false");
+    s.walls_ceiling_check = it->get<bool>();
+  }
+}
+
 Scene read_scene_json(const json& doc, const std::string& where) {
   const JsonReader in(where);
   if (!doc.is_object())
@@ -594,7 +781,8 @@ Scene read_scene_json(const json& doc, const std::string& where) {
   }
   in.object(doc, "",
             {"format", "name", "room", "workplane_height", "luminaire_plane_height", "reflectance",
-             "maintenance_factor", "texel_size", "indirect", "patch_size", "luminaires", "sensors", "obstacles"});
+             "maintenance_factor", "texel_size", "indirect", "patch_size", "luminaires", "sensors", "obstacles",
+             "areas", "observers", "walls_ceiling_check"});
 
   const auto name = doc.find("name");
   s.name = name != doc.end() ? in.string(*name, "/name") : default_name(where);
@@ -606,16 +794,7 @@ Scene read_scene_json(const json& doc, const std::string& where) {
     for (const char* key : {"length", "width"})
       if (room.contains(key))
         fail(where, std::string("/room/") + key, "not allowed with /room/outline (the outline gives the floor plan)");
-    const json& points = in.array(*outline, "/room/outline", k_max_outline_vertices, "vertices");
-    for (std::size_t k = 0; k < points.size(); ++k) {
-      const std::string pk = "/room/outline/" + std::to_string(k);
-      const json& v = points[k];
-      if (!v.is_array() || v.size() != 2)
-        fail(where, pk, std::string("expected an array of 2 numbers [x, y], got ") +
-                            (v.is_array() ? "an array of " + std::to_string(v.size()) : std::string(v.type_name())));
-      s.room.outline.push_back({in.number(v[0], pk + "/0"), in.number(v[1], pk + "/1")});
-    }
-    if (s.room.outline.empty()) fail(where, "/room/outline", "needs 3 to 64 vertices (got 0)");
+    s.room.outline = in.polygon(*outline, "/room/outline");
   } else {
     s.room.length = in.number(in.required(room, "/room", "length"), "/room/length");
     s.room.width = in.number(in.required(room, "/room", "width"), "/room/width");
@@ -708,6 +887,7 @@ Scene read_scene_json(const json& doc, const std::string& where) {
       s.sensors.push_back(std::move(sensor));
     }
   }
+  read_design_checks(doc, s, in, where);
   return s;
 }
 
@@ -874,6 +1054,45 @@ std::string scene_to_json(const Scene& s) {
     o["normal"] = vec3(sensor.normal);
     sensors.push_back(std::move(o));
   }
+  if (!s.areas.empty()) {
+    ordered& areas = j["areas"] = ordered::array();
+    for (const CalculationArea& a : s.areas) {
+      ordered o = ordered::object();
+      o["name"] = a.name;
+      o["kind"] = a.task ? "task" : "area";
+      if (a.rect) {
+        o["rect"] = ordered::array({(*a.rect)[0], (*a.rect)[1], (*a.rect)[2], (*a.rect)[3]});
+      } else {
+        ordered& outline = o["outline"] = ordered::array();
+        for (const Vec2& v : a.outline) outline.push_back(ordered::array({v[0], v[1]}));
+      }
+      o["height"] = a.height;
+      o["border"] = a.border;
+      o["ez_height"] = a.ez_height;
+      if (a.task) o["surrounding"] = a.surrounding;
+      if (!a.requirements.empty()) {
+        ordered& r = o["requirements"] = ordered::object();
+        const AreaRequirements& q = a.requirements;
+        if (q.Em) r["Em"] = *q.Em;
+        if (q.U0) r["U0"] = *q.U0;
+        if (q.UGR_L) r["UGR_L"] = *q.UGR_L;
+        if (q.Ez) r["Ez"] = *q.Ez;
+        if (q.U0z) r["U0z"] = *q.U0z;
+      }
+      areas.push_back(std::move(o));
+    }
+  }
+  if (!s.observers.empty()) {
+    ordered& observers = j["observers"] = ordered::array();
+    for (const Observer& o : s.observers) {
+      ordered b = ordered::object();
+      b["name"] = o.name;
+      b["position"] = vec3(o.position);
+      b["view_azimuth_deg"] = o.view_azimuth_deg ? ordered(*o.view_azimuth_deg) : ordered("all");
+      observers.push_back(std::move(b));
+    }
+  }
+  if (s.walls_ceiling_check) j["walls_ceiling_check"] = true;
   return j.dump(2) + "\n";
 }
 

@@ -12,6 +12,7 @@
 #include <array>
 #include <cstddef>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string_view>
 #include <utility>
@@ -95,6 +96,71 @@ struct SensorResult {
   double lux() const { return direct_lux + indirect_lux; }
 };
 
+/// A calculation area's figures (summary.json "areas.<name>"; contract, "Calculation areas,
+/// cylindrical illuminance and glare"). Illuminances are maintained values.
+struct AreaResult {
+  std::string name;
+  bool task = false;
+  double height = 0.0;     ///< of the E points (m)
+  double ez_height = 0.0;  ///< of the Ez and Eh points (m)
+  int nx = 0, ny = 0;      ///< the grid's cells
+  double spacing_m = 0.0;  ///< the rule's p; the cells are dx x dy
+  double dx = 0.0, dy = 0.0;
+  std::vector<Vec2> points;     ///< the kept points' x, y
+  std::vector<double> E_lux;    ///< horizontal illuminance at `height`, per point
+  std::vector<double> Ez_lux;   ///< cylindrical illuminance at `ez_height`; NaN where that point is inside an obstacle
+  std::vector<double> Eh_lux;   ///< horizontal illuminance at `ez_height` (the modelling ratio's Eh); NaN likewise
+  double Em = 0.0, Emin = 0.0, Emax = 0.0, U0 = 0.0;
+  double Ez = 0.0, Ez_min = 0.0, U0z = 0.0;
+  double modelling = 0.0;  ///< mean of Ez / Eh over the points
+  /// A task's immediate surrounding band.
+  struct Surrounding {
+    bool present = false;
+    std::vector<Vec2> points;
+    std::vector<double> E_lux;
+    double Em = 0.0, U0 = 0.0;
+    std::optional<double> required_Em;  ///< from the task's requirement Em (EN 12464-1's relation)
+    double required_U0 = 0.40;
+    int nx = 0, ny = 0;
+    double spacing_m = 0.0;
+  } surrounding;
+};
+
+/// One luminaire's term in an observer's UGR sum.
+struct UgrTerm {
+  int luminaire = 0;          ///< index in the scene
+  double luminance_cd_m2 = 0.0;  ///< L = I / A_p toward the eye (initial)
+  double solid_angle_sr = 0.0;   ///< omega = A_p / r^2
+  double position_index = 0.0;   ///< Guth p
+  double term = 0.0;             ///< L^2 omega / p^2
+  std::string warning;           ///< the validity warning, when omega lies outside [0.0003, 0.1] sr
+};
+
+/// An observer's UGR (summary.json "observers.<name>"), for a new installation: intensities and
+/// the background are initial values (no maintenance factor).
+struct ObserverResult {
+  std::string name;
+  Vec3 position{0.0, 0.0, 0.0};
+  bool all_azimuths = false;          ///< "view_azimuth_deg": "all": the largest over every 15 degrees
+  std::optional<double> ugr;          ///< empty when no luminaire is in the field of view
+  double azimuth_deg = 0.0;           ///< the line of sight reported (the worst one for "all")
+  double background_cd_m2 = 0.0;      ///< Lb = E_ind / pi at that azimuth
+  std::vector<UgrTerm> terms;         ///< at that azimuth
+  /// Every azimuth evaluated, with its UGR (one entry unless all_azimuths).
+  std::vector<std::pair<double, std::optional<double>>> azimuths;
+  std::vector<std::string> warnings;  ///< luminaires left out (no luminous area, hidden), validity
+};
+
+/// One line of the EN 12464-1 compliance table (summary.json "compliance").
+struct ComplianceItem {
+  std::string item;      ///< "<area>.Em", "walls.U0", ...
+  std::string relation;  ///< ">=" (a minimum) or "<=" (a maximum, UGR_L)
+  double required = 0.0;
+  std::optional<double> achieved;  ///< empty when there is no value (see note)
+  bool pass = false;
+  std::string note;                ///< why achieved is empty, or what it was taken over
+};
+
 /// Per-stage wall-clock and device times of one update, in milliseconds.
 struct StageTimings {
   double upload_ms = 0.0;
@@ -143,6 +209,9 @@ struct Results {
   std::vector<std::pair<std::string, std::vector<std::string>>> obstacles;
   WorkplaneMetrics workplane;
   std::vector<SensorResult> sensors;
+  std::vector<AreaResult> areas;            ///< in scene order
+  std::vector<ObserverResult> observers;    ///< in scene order
+  std::vector<ComplianceItem> compliance;   ///< the requirements of the areas, then walls and ceiling
   int luminaire_count = 0;
   double luminaire_lumens = 0.0;     ///< integrated from the candela tables after scaling (initial)
   std::vector<LuminaireItem> luminaire_items;  ///< one per luminaire, in scene order
@@ -154,6 +223,12 @@ struct Results {
   std::vector<std::string> warnings;
   StageTimings timing;
 
+  /// Whether every compliance item passes (true when there are none).
+  bool compliant() const {
+    for (const ComplianceItem& c : compliance)
+      if (!c.pass) return false;
+    return true;
+  }
   /// The face of that name, or null.
   const FaceResult* find_face(std::string_view name) const {
     for (const FaceResult& f : faces)

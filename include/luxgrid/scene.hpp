@@ -115,6 +115,40 @@ struct Sensor {
   Vec3 normal{0.0, 0.0, 1.0};  ///< normalised by the loader
 };
 
+/// EN 12464-1 requirements of a calculation area (contract, "Calculation areas, cylindrical
+/// illuminance and glare"); each one that is set becomes an item of Results::compliance.
+struct AreaRequirements {
+  std::optional<double> Em;     ///< maintained mean illuminance, lx (minimum)
+  std::optional<double> U0;     ///< uniformity Emin / Em (minimum)
+  std::optional<double> UGR_L;  ///< unified glare rating limit (maximum)
+  std::optional<double> Ez;     ///< mean cylindrical illuminance, lx (minimum)
+  std::optional<double> U0z;    ///< uniformity of the cylindrical illuminance (minimum)
+  bool empty() const { return !Em && !U0 && !UGR_L && !Ez && !U0z; }
+};
+
+/// A horizontal calculation grid: over `rect` or over a polygon `outline`, shrunk inwards by
+/// `border`, at `height`; its points follow EN 12464-1's grid rule (include/luxgrid/areas.hpp).
+struct CalculationArea {
+  std::string name;                  ///< unique, usable in a file name (area_<name>.csv)
+  bool task = false;                 ///< kind "task": adds the immediate surrounding band
+  std::optional<std::array<double, 4>> rect;  ///< [x0, y0, x1, y1], when given as a rectangle
+  std::vector<Vec2> outline;         ///< when given as a polygon (either orientation)
+  double height = 0.85;              ///< of the grid (m); defaults to the scene's workplane_height
+  double border = 0.0;               ///< inward shrink (m)
+  double ez_height = 1.2;            ///< of the cylindrical-illuminance points (m)
+  double surrounding = 0.5;          ///< width of a task's immediate surrounding band (m)
+  AreaRequirements requirements;
+  /// The area's polygon before the border, counter-clockwise (the rectangle's four corners).
+  std::vector<Vec2> polygon() const;
+};
+
+/// A UGR observer: an eye and a horizontal line of sight (contract; ../shared/spec/ugr.md).
+struct Observer {
+  std::string name;
+  Vec3 position{0.0, 0.0, 1.2};        ///< the eye (m)
+  std::optional<double> view_azimuth_deg;  ///< 0 = +x, 90 = +y; empty: "all" (every 15 degrees)
+};
+
 /// A whole scene: what load_scene returns, or what a program builds in code and hands to
 /// Engine (which validates it). Defaults are the contract's. A plain, copyable value.
 struct Scene {
@@ -132,6 +166,9 @@ struct Scene {
   std::vector<LuminaireSpec> luminaires;
   std::vector<Sensor> sensors;
   std::vector<Obstacle> obstacles;
+  std::vector<CalculationArea> areas;
+  std::vector<Observer> observers;
+  bool walls_ceiling_check = false;  ///< EN 12464-1's general wall and ceiling requirements
 
   /// The empty rectangular room of the CIE Basic Method: no outline and no obstacles.
   bool is_empty_box() const { return !room.has_outline() && obstacles.empty(); }
@@ -153,6 +190,9 @@ inline constexpr std::size_t k_max_obstacles = 4096;
 /// Obstacles, room faces and other obstacles within this distance (m) touch; they overlap only
 /// beyond it (contract).
 inline constexpr double k_touch_tolerance_m = 0.001;
+/// Limits on design checks (each area has at most 41 x 41 points by the grid rule).
+inline constexpr std::size_t k_max_areas = 1024;
+inline constexpr std::size_t k_max_observers = 4096;
 
 /// Loads and validates a scene file, including its photometry files (resolved relative to the
 /// scene file). Throws InputError naming the file and the JSON pointer.

@@ -103,7 +103,7 @@ def _row(line: Dict[str, Any], pointers: Sequence[str]) -> Dict[str, Any]:
     if summary:
         for area, figures in summary.get("areas", {}).items():
             for k, v in figures.items():
-                if not isinstance(v, dict):
+                if not isinstance(v, (dict, list)):
                     row[f"areas.{area}.{k}"] = v
         for name, obs in summary.get("observers", {}).items():
             row[f"observers.{name}.UGR"] = obs.get("UGR")

@@ -198,5 +198,31 @@ else
   failures=$((failures + 1)); echo "FAIL $n l_room --indirect basic (exit $rc):"; sed 's/^/         | /' l_room.stderr
 fi
 
+# Calculation areas and observers (contract: "Calculation areas, cylindrical illuminance and glare").
+reset; ROOM="$ROOM"' "areas": [{"name": "a", "rect": [5, 3, 7, 5], "height": 0.75}],'; scene area_outside.json
+expect_refused area_outside "area_outside.json: /areas/0/rect: " "outside the room"
+reset; ROOM="$L"' "areas": [{"name": "a", "outline": [[3, 3], [6, 3], [6, 6], [3, 6]], "height": 0.75}],'; scene area_in_notch.json
+expect_refused area_in_notch "area_in_notch.json: /areas/0/outline: " "outside the room"
+reset; ROOM="$ROOM"' "areas": [{"name": "a", "rect": [1, 1, 1, 2], "height": 0.75}],'; scene area_zero_size.json
+expect_refused area_zero_size "area_zero_size.json: /areas/0/rect: " "zero size"
+reset; ROOM="$ROOM"' "areas": [{"name": "a", "rect": [1, 1, 2, 2], "border": 0.6}],'; scene area_border_leaves_nothing.json
+expect_refused area_border_leaves_nothing "area_border_leaves_nothing.json: /areas/0/border: " "leaves no area"
+reset; ROOM="$ROOM"' "areas": [{"name": "a", "rect": [1, 1, 2, 2], "requirements": {"Em": 500, "Emin": 300}}],'; scene unknown_requirement.json
+expect_refused unknown_requirement "unknown_requirement.json: /areas/0/requirements/Emin: " "unknown requirement"
+reset; ROOM="$ROOM"' "areas": [{"name": "a", "rect": [1, 1, 2, 2], "height": 3.5}],'; scene area_above_ceiling.json
+expect_refused area_above_ceiling "area_above_ceiling.json: /areas/0/height: " "[0, room height 3.0)"
+reset; ROOM="$ROOM"' "areas": [{"name": "a", "rect": [1, 1, 2, 2], "surrounding": 0.5}],'; scene surrounding_without_task.json
+expect_refused surrounding_without_task "surrounding_without_task.json: /areas/0/surrounding: " "task"
+reset; ROOM="$ROOM"' "areas": [{"name": "a", "rect": [1, 1, 2, 2]}, {"name": "a", "rect": [3, 1, 4, 2]}],'; scene area_twice.json
+expect_refused area_twice "area_twice.json: /areas/1/name: " "already the name of /areas/0"
+reset; ROOM="$ROOM"' "observers": [{"name": "o", "position": [7, 2, 1.2], "view_azimuth_deg": 0}],'; scene observer_outside.json
+expect_refused observer_outside "observer_outside.json: /observers/0/position: " "outside the room"
+reset; ROOM="$ROOM"' "obstacles": [{"name": "d", "position": [3, 2, 0], "size": [1, 1, 2], "reflectance": 0.3}], "observers": [{"name": "o", "position": [3, 2, 1.2], "view_azimuth_deg": 0}],'; scene observer_in_obstacle.json
+expect_refused observer_in_obstacle "observer_in_obstacle.json: /observers/0/position: " "inside obstacle \"d\""
+reset; ROOM="$ROOM"' "observers": [{"name": "o", "position": [3, 2, 1.2], "view_azimuth_deg": "north"}],'; scene azimuth_word.json
+expect_refused azimuth_word "azimuth_word.json: /observers/0/view_azimuth_deg: " 'must be a number (degrees, 0 = +x, 90 = +y) or "all"'
+reset; ROOM="$ROOM"' "observers": [{"name": "o", "position": [3, 2, 1.2]}],'; scene azimuth_missing.json
+expect_refused azimuth_missing "azimuth_missing.json: /observers/0/view_azimuth_deg: " "required key is missing"
+
 echo "$n cases, $failures failed"
 [ "$failures" -eq 0 ]
