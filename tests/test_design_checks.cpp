@@ -377,10 +377,53 @@ TEST_F(DesignChecks, ComplianceItemsPassAndFailOnTheirValues) {
       area += f.area_m2;
     }
   ASSERT_TRUE(by.count("walls.Em") && by.count("ceiling.Em") && by.count("walls.U0") && by.count("ceiling.U0"));
-  EXPECT_NEAR(*by["walls.Em"].achieved, sum / area, 1e-9 * sum / area);
+  EXPECT_NEAR(*by["walls.Em"].achieved, sum / area, 1e-6 * sum / area);  // float cell values summed two ways
   EXPECT_EQ(by["walls.Em"].pass, sum / area >= 50.0);
-  EXPECT_NEAR(*by["ceiling.Em"].achieved, r.face(Face::ceiling).mean_lux, 1e-9);
+  EXPECT_NEAR(*by["ceiling.Em"].achieved, r.face(Face::ceiling).mean_lux, 1e-6 * r.face(Face::ceiling).mean_lux);
   EXPECT_FALSE(r.compliant());
+}
+
+// A cabinet against wall_y1 hides the wall behind it: the wall figures leave those cells out
+// (their centres have x in (2.4, 3.6) and z < 2 on the plane y = 4), which the test finds by
+// their coordinates.
+TEST_F(DesignChecks, WallFiguresLeaveOutCellsAnObstacleCovers) {
+  Scene s = glare_room();
+  s.indirect = IndirectMode::radiosity;
+  s.texel_size = 0.2;
+  Obstacle cabinet;
+  cabinet.name = "cabinet";
+  cabinet.position = {3.0, 3.7, 0.0};
+  cabinet.size = {1.2, 0.6, 2.0};
+  cabinet.reflectance = {0.5, 0.5, 0.5};
+  s.obstacles.push_back(cabinet);
+  s.walls_ceiling_check = true;
+  Engine engine(s);
+  const Results r = engine.compute();
+  double sum = 0.0, area = 0.0, mn = 1e300, covered_max = 0.0;
+  int covered = 0;
+  for (const FaceResult& f : r.faces) {
+    if (f.grid.name.rfind("wall_", 0) != 0) continue;
+    for (int iv = 0; iv < f.grid.nv; ++iv)
+      for (int iu = 0; iu < f.grid.nu; ++iu) {
+        const std::size_t i = static_cast<std::size_t>(iv * f.grid.nu + iu);
+        const Vec3 c = f.grid.texel_centre(iu, iv);
+        if (std::fabs(c[1] - 4.0) < 1e-9 && c[0] > 2.4 && c[0] < 3.6 && c[2] < 2.0) {
+          ++covered;
+          covered_max = std::max(covered_max, static_cast<double>(f.total_lux(i)));
+          continue;
+        }
+        sum += f.total_lux(i) * f.area_of(i);
+        area += f.area_of(i);
+        mn = std::min(mn, static_cast<double>(f.total_lux(i)));
+      }
+  }
+  EXPECT_EQ(covered, 6 * 10);  // 1.2 m / 0.2 by 2.0 m / 0.2
+  EXPECT_LT(covered_max, 1e-3 * sum / area);  // dark behind the cabinet
+  std::map<std::string, ComplianceItem> by;
+  for (const ComplianceItem& c : r.compliance) by[c.item] = c;
+  EXPECT_NEAR(*by["walls.Em"].achieved, sum / area, 1e-6 * sum / area);
+  EXPECT_NEAR(*by["walls.U0"].achieved, mn / (sum / area), 1e-6);
+  EXPECT_GT(*by["walls.U0"].achieved, 0.05);
 }
 
 TEST_F(DesignChecks, UgrLimitWithoutObserversCannotPass) {

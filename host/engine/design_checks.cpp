@@ -63,6 +63,33 @@ Vec3 centroid_of(const OpeningModel& m) {
   return c;
 }
 
+// Mean (area-weighted) and minimum of a room face's cells that an obstacle does not cover: a
+// cabinet against a wall hides the wall behind it, which EN 12464-1's wall figures do not
+// count (its cells hold no light and would make every U0 zero).
+struct FaceFigures {
+  double sum = 0.0, area = 0.0, min = std::numeric_limits<double>::infinity();
+};
+void add_uncovered(const Scene& scene, const FaceResult& f, FaceFigures& out) {
+  const FaceGrid& g = f.grid;
+  for (int iv = 0; iv < g.nv; ++iv)
+    for (int iu = 0; iu < g.nu; ++iu) {
+      const std::size_t i = static_cast<std::size_t>(iv) * static_cast<std::size_t>(g.nu) + static_cast<std::size_t>(iu);
+      if (!f.present(i)) continue;
+      Vec3 c = g.texel_centre(iu, iv);
+      if (!f.centroid_uv.empty())
+        for (std::size_t k = 0; k < 3; ++k) c[k] = g.origin[k] + f.centroid_uv[i][0] * g.u_axis[k] + f.centroid_uv[i][1] * g.v_axis[k];
+      // 1 mm into the room: a box standing flat against the face contains that point.
+      for (std::size_t k = 0; k < 3; ++k) c[k] += 1e-3 * g.normal[k];
+      bool covered = false;
+      for (const Obstacle& o : scene.obstacles) covered = covered || obstacle_signed_distance(o, c) < 0.0;
+      if (covered) continue;
+      const double e = f.total_lux(i), a = f.area_of(i);
+      out.sum += e * a;
+      out.area += a;
+      out.min = std::min(out.min, e);
+    }
+}
+
 ComplianceItem minimum(std::string item, double required, double achieved) {
   // Compared at the precision printed (one decimal for lux, two for ratios) would hide a
   // shortfall; the raw value decides.
@@ -320,24 +347,21 @@ void DesignChecks::evaluate(const Scene& scene, const std::vector<double>& direc
   }
 
   if (scene.walls_ceiling_check) {
-    // Over the room's wall faces together (area-weighted) and over the ceiling face.
-    double sum = 0.0, area = 0.0, mn = std::numeric_limits<double>::infinity();
-    const FaceResult* ceiling = nullptr;
+    // Over the room's wall faces together (area-weighted) and over the ceiling face, leaving
+    // out the cells obstacles cover.
+    FaceFigures walls, ceiling;
     for (const FaceResult& f : res.faces) {
       const std::string& name = f.grid.name;
-      if (name == "ceiling") ceiling = &f;
-      if (name.rfind("wall_", 0) != 0 || !(f.area_m2 > 0.0)) continue;
-      sum += f.mean_lux * f.area_m2;
-      area += f.area_m2;
-      mn = std::min(mn, f.min_lux);
+      if (name == "ceiling") add_uncovered(scene, f, ceiling);
+      if (name.rfind("wall_", 0) == 0) add_uncovered(scene, f, walls);
     }
-    const double walls_em = area > 0.0 ? sum / area : 0.0;
-    res.compliance.push_back(minimum("walls.Em", k_walls_min_em, walls_em));
-    res.compliance.push_back(minimum("walls.U0", k_walls_ceiling_min_u0, walls_em > 0.0 ? mn / walls_em : 0.0));
-    const double ceiling_em = ceiling ? ceiling->mean_lux : 0.0;
-    res.compliance.push_back(minimum("ceiling.Em", k_ceiling_min_em, ceiling_em));
-    res.compliance.push_back(
-        minimum("ceiling.U0", k_walls_ceiling_min_u0, ceiling_em > 0.0 ? ceiling->min_lux / ceiling_em : 0.0));
+    const auto item = [&](const char* name, const FaceFigures& x, double min_em) {
+      const double em = x.area > 0.0 ? x.sum / x.area : 0.0;
+      res.compliance.push_back(minimum(std::string(name) + ".Em", min_em, em));
+      res.compliance.push_back(minimum(std::string(name) + ".U0", k_walls_ceiling_min_u0, em > 0.0 ? x.min / em : 0.0));
+    };
+    item("walls", walls, k_walls_min_em);
+    item("ceiling", ceiling, k_ceiling_min_em);
   }
 }
 

@@ -133,6 +133,12 @@ def test_sweep_equals_the_cli_sweep_and_reports_bad_variants(tmp_path):
             assert row["error"] is None
             assert row["workplane.mean_lux"] == line["summary"]["workplane"]["mean_lux"]
             assert row["utilance"] == line["summary"]["utilance"]
+            # The example's design checks become columns (contract: areas.<name>.<key> and
+            # observers.<name>.UGR).
+            areas, observers = line["summary"]["areas"], line["summary"]["observers"]
+            assert row["areas.desk-1.Em"] == areas["desk-1"]["Em"]
+            assert row["areas.room.U0z"] == areas["room"]["U0z"]
+            assert row["observers.seat-1.UGR"] == observers["seat-1"]["UGR"]
     assert df["error"].notna().sum() == 2
 
 
