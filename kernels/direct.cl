@@ -551,7 +551,10 @@ LG_INLINE float lg_adaptive_illuminance(LG_LUM_SPACE const lg_luminaire* lum, lg
   const lg_occlusion occ, __global const lg_box *boxes, __global const lg_wall *walls, __global const int *cell_start, \
       __global const int *cell_items, __global const float2 *outline, const int outline_count
 #define LG_LIT_DEPTH 3     /* halvings of a cell cut by a shadow edge or by its face's outline */
-#define LG_LIT_MIN_DEPTH 2 /* every such cell is cut at least into 4 x 4 parts */
+/* Every such cell is cut at least into 2 x 2 parts on the quadratic path (which ends a part cut
+ * by one straight edge there), and into 4 x 4 where each part takes its own adaptive mean. */
+#define LG_LIT_MIN_DEPTH 1
+#define LG_LIT_MIN_DEPTH_ADAPTIVE 2
 #define LG_LIT_STACK 24
 
 /* Whether p belongs to the face: inside the outline for the floor, ceiling and working plane of
@@ -568,27 +571,31 @@ LG_INLINE bool lg_on_face(const lg_face F, float3 p, LG_OCC_TEST_PARAMS) {
  * shadow, or of the outline) that cuts the part separates at least one corner from the others,
  * so a part whose points all agree holds no such edge; only a vertex of the shadow or of the
  * outline can hide inside one, and only at the few cells that hold such a vertex. */
-LG_INLINE int2 lg_classify(const lg_face F, float3 corner, float a, float b, float3 source, bool region,
-                           LG_OCC_TEST_PARAMS) {
+LG_INLINE int2 lg_classify(const lg_face F, float3 corner, float a, float b, float3 source, bool region, ulong mask,
+                           int* lit_bits, LG_OCC_TEST_PARAMS) {
   const float fu[5] = {0.5f, 0.0f, 1.0f, 1.0f, 0.0f};
   const float fv[5] = {0.5f, 0.0f, 0.0f, 1.0f, 1.0f};
-  int lit = 0, on = 0;
+  int lit = 0, on = 0, bits = 0;
   for (int j = 0; j < 5; ++j) {
     const float3 p = corner + (fu[j] * a) * F.u_axis.xyz + (fv[j] * b) * F.v_axis.xyz;
     if (region && !lg_on_face(F, p, LG_OCC_TESTS)) continue;
     ++on;
-    if (!lg_segment_blocked(p, source, occ, boxes, walls, cell_start, cell_items)) ++lit;
+    if (!lg_blocked_by(p, source, mask, occ, boxes, walls, cell_start, cell_items)) {
+      ++lit;
+      bits |= 1 << j;
+    }
   }
+  *lit_bits = bits; /* bit 0: the centre; bits 1 to 4: the corners (0, 0), (1, 0), (1, 1), (0, 1) */
   return (int2)(lit, on);
 }
 
 /* Whether the point at (fu, fv) of the part a x b at `corner` lies on the face (and, with
  * `need_light`, also sees the source). */
 LG_INLINE bool lg_point_status(const lg_face F, float3 corner, float a, float b, float fu, float fv, float3 source,
-                               bool region, bool need_light, LG_OCC_TEST_PARAMS) {
+                               bool region, bool need_light, ulong mask, LG_OCC_TEST_PARAMS) {
   const float3 p = corner + (fu * a) * F.u_axis.xyz + (fv * b) * F.v_axis.xyz;
   if (region && !lg_on_face(F, p, LG_OCC_TESTS)) return false;
-  return !need_light || !lg_segment_blocked(p, source, occ, boxes, walls, cell_start, cell_items);
+  return !need_light || !lg_blocked_by(p, source, mask, occ, boxes, walls, cell_start, cell_items);
 }
 
 /* The area of the part a x b at `corner` where the status holds (on the face, and with
@@ -596,23 +603,30 @@ LG_INLINE bool lg_point_status(const lg_face F, float3 corner, float a, float b,
  * where the status changes, found by LG_LIT_BISECT halvings: exact for a straight edge (of a
  * shadow or of the outline) across the part, up to a / 2^LG_LIT_BISECT. */
 #define LG_LIT_BISECT 10
+/* `bits`: the lit bits of lg_classify when they are the status wanted (the light, off any
+ * region), else -1 to test the corners here. With `straight`, it also tells whether the part
+ * looks cut by one straight edge: two changes of status around its corners, and its centre on
+ * the side of the edge its status says (bit 0 of `bits`). */
 LG_INLINE float lg_status_area(const lg_face F, float3 corner, float a, float b, float3 source, bool region,
-                               bool need_light, LG_OCC_TEST_PARAMS) {
+                               bool need_light, ulong mask, float* mom, int bits, bool* straight, LG_OCC_TEST_PARAMS) {
   const float cu[4] = {0.0f, 1.0f, 1.0f, 0.0f};
   const float cv[4] = {0.0f, 0.0f, 1.0f, 1.0f};
   bool on[4];
-  for (int k = 0; k < 4; ++k) on[k] = lg_point_status(F, corner, a, b, cu[k], cv[k], source, region, need_light, LG_OCC_TESTS);
+  for (int k = 0; k < 4; ++k)
+    on[k] = bits >= 0 ? ((bits >> (k + 1)) & 1) != 0
+                      : lg_point_status(F, corner, a, b, cu[k], cv[k], source, region, need_light, mask, LG_OCC_TESTS);
   float2 poly[8];
-  int n = 0;
+  int n = 0, cut = 0; /* cut: bit i when poly[i] is where the status changes on a side */
   for (int k = 0; k < 4; ++k) {
     const int j = (k + 1) & 3;
     if (on[k]) poly[n++] = (float2)(cu[k] * a, cv[k] * b);
     if (on[k] != on[j]) {
+      cut |= 1 << n;
       float lo = 0.0f, hi = 1.0f; /* status of k at lo, of j at hi */
       for (int it = 0; it < LG_LIT_BISECT; ++it) {
         const float mid = 0.5f * (lo + hi);
         const bool m = lg_point_status(F, corner, a, b, cu[k] + mid * (cu[j] - cu[k]), cv[k] + mid * (cv[j] - cv[k]), source,
-                                       region, need_light, LG_OCC_TESTS);
+                                       region, need_light, mask, LG_OCC_TESTS);
         if (m == on[k]) lo = mid;
         else hi = mid;
       }
@@ -620,12 +634,83 @@ LG_INLINE float lg_status_area(const lg_face F, float3 corner, float a, float b,
       poly[n++] = (float2)((cu[k] + t * (cu[j] - cu[k])) * a, (cv[k] + t * (cv[j] - cv[k])) * b);
     }
   }
+  if (straight) {
+    int changes = 0;
+    for (int k = 0; k < 4; ++k) changes += on[k] != on[(k + 1) & 3] ? 1 : 0;
+    bool inside = changes == 2 && n >= 3;
+    /* The polygon is convex and counter-clockwise: the centre is inside when it lies left of
+     * every side. */
+    for (int k = 0; inside && k < n; ++k) {
+      const float2 p = poly[k], q = poly[(k + 1) % n];
+      inside = (q.x - p.x) * (0.5f * b - p.y) - (q.y - p.y) * (0.5f * a - p.x) >= 0.0f;
+    }
+    bool ok = changes == 2 && inside == ((bits & 1) != 0);
+    /* A vertex of the shadow inside the part also changes the status twice around it; a
+     * straight edge runs along the chord between the two changes. So the points just either
+     * side of the chord's middle must be lit on the lit side (left of the counter-clockwise
+     * polygon) and dark on the other. */
+    for (int k = 0; ok && k < n; ++k) {
+      const int j = (k + 1) % n;
+      if (!((cut >> k) & 1) || !((cut >> j) & 1)) continue;
+      const float2 p = poly[k], q = poly[j], mid = 0.5f * (p + q);
+      const float2 e = q - p;
+      const float len = length(e);
+      if (!(len > 0.0f)) break;
+      const float2 left = (float2)(-e.y, e.x) * (0.125f * fmin(a, b) / len);
+      const float2 in = mid + left, out = mid - left;
+      ok = lg_point_status(F, corner, a, b, in.x / a, in.y / b, source, region, need_light, mask, LG_OCC_TESTS) &&
+           !lg_point_status(F, corner, a, b, out.x / a, out.y / b, source, region, need_light, mask, LG_OCC_TESTS);
+      break;
+    }
+    *straight = ok;
+  }
   float area = 0.0f;
+  float m[5] = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
   for (int k = 0; k < n; ++k) {
     const float2 p = poly[k], q = poly[(k + 1) % n];
-    area += p.x * q.y - q.x * p.y;
+    const float c = p.x * q.y - q.x * p.y;
+    area += c;
+    if (mom) {
+      /* Moments of the polygon (counter-clockwise in (u, v)), from its corner: the integrals of
+       * x, y, x^2, y^2 and x y by the shoelace formulas. */
+      m[0] += (p.x + q.x) * c;
+      m[1] += (p.y + q.y) * c;
+      m[2] += (p.x * p.x + p.x * q.x + q.x * q.x) * c;
+      m[3] += (p.y * p.y + p.y * q.y + q.y * q.y) * c;
+      m[4] += (p.x * q.y + 2.0f * p.x * p.y + 2.0f * q.x * q.y + q.x * p.y) * c;
+    }
+  }
+  if (mom) {
+    mom[0] = 0.5f * area;
+    mom[1] = m[0] / 6.0f;
+    mom[2] = m[1] / 6.0f;
+    mom[3] = m[2] / 12.0f;
+    mom[4] = m[3] / 12.0f;
+    mom[5] = m[4] / 24.0f;
   }
   return 0.5f * fabs(area);
+}
+
+/* Point illuminance of one source on the face at p (without the candela scale): I cos / r^2. */
+LG_INLINE float lg_point_illuminance(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, LG_LID_TABLE_PARAM,
+                                     __global const float* angles, __global const int* luts, float3 p, float3 n) {
+  const float3 to_lum = lum->position.xyz - p;
+  const float r2 = dot(to_lum, to_lum);
+  const float c = dot(n, to_lum);
+  if (!(r2 > 0.0f) || c <= 0.0f) return 0.0f;
+  const float3 ld = lg_to_local(lum, p);
+  return lg_intensity(L, LG_LID_TABLE_ARGS, angles, luts, ld) * lg_part_share(lum, ld) * c * rsqrt(r2) / r2;
+}
+
+/* Adds the moments (area, x, y, x^2, y^2, x y) of a region given from its own origin, moved to
+ * coordinates centred at `o` (the region's origin minus the cell centre). */
+LG_INLINE void lg_add_moments(float* acc, const float* m, float2 o) {
+  acc[0] += m[0];
+  acc[1] += m[1] + o.x * m[0];
+  acc[2] += m[2] + o.y * m[0];
+  acc[3] += m[3] + 2.0f * o.x * m[1] + o.x * o.x * m[0];
+  acc[4] += m[4] + 2.0f * o.y * m[2] + o.y * o.y * m[0];
+  acc[5] += m[5] + o.x * m[2] + o.y * m[1] + o.x * o.y * m[0];
 }
 
 /* One source's illuminance integrated over the lit part of the cell that lies on the face (lux
@@ -637,7 +722,8 @@ LG_INLINE float lg_status_area(const lg_face F, float3 corner, float a, float b,
  * adaptive mean times the area of its lit part (lg_status_area). */
 LG_INLINE float lg_lit_part_integral(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, LG_LID_TABLE_PARAM,
                                      __global const float* angles, __global const int* luts, const lg_face F,
-                                     float3 corner, bool region, float tol, float* on_area, LG_OCC_TEST_PARAMS) {
+                                     float3 corner, bool region, float tol, float* on_area, ulong mask, bool quadratic,
+                                     float cell_mean, LG_OCC_TEST_PARAMS) {
   const float3 u = F.u_axis.xyz, v = F.v_axis.xyz, n = F.normal.xyz;
   float4 stack[LG_LIT_STACK];
   int depth[LG_LIT_STACK];
@@ -645,26 +731,59 @@ LG_INLINE float lg_lit_part_integral(LG_LUM_SPACE const lg_luminaire* lum, lg_li
   depth[0] = 0;
   int top = 1;
   float sum = 0.0f, on_sum = 0.0f;
+  /* The quadratic path: the lit region's moments about the cell centre, integrated against a
+   * quadratic model of E at the end (below). */
+  float lit_m[6] = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+  const float2 half_cell = (float2)(0.5f * F.du, 0.5f * F.dv);
   while (top > 0) {
     --top;
     const float4 p = stack[top];
     const int level = depth[top];
     const float3 pc = corner + p.x * u + p.y * v;
-    const int2 c = lg_classify(F, pc, p.z, p.w, lum->position.xyz, region, LG_OCC_TESTS);
+    int bits;
+    const int2 c = lg_classify(F, pc, p.z, p.w, lum->position.xyz, region, mask, &bits, LG_OCC_TESTS);
     const bool uniform = c.x == 5 || (c.x == 0 && (c.y == 0 || c.y == 5));
-    if (uniform && level >= LG_LIT_MIN_DEPTH) {
+    if (!uniform && quadratic && !region && level >= LG_LIT_MIN_DEPTH && level < LG_LIT_DEPTH) {
+      /* The quadratic path, off any region: a part cut by one straight shadow edge is done here
+       * (its lit polygon is exact); one that holds a vertex of the shadow is halved further. */
+      float m[6];
+      bool straight;
+      const float lit =
+          lg_status_area(F, pc, p.z, p.w, lum->position.xyz, false, true, mask, m, bits, &straight, LG_OCC_TESTS);
+      if (straight) {
+        on_sum += p.z * p.w;
+        if (lit > 0.0f) lg_add_moments(lit_m, m, (float2)(p.x, p.y) - half_cell);
+        continue;
+      }
+    }
+    if (uniform && level >= (quadratic && !region ? LG_LIT_MIN_DEPTH : LG_LIT_MIN_DEPTH_ADAPTIVE)) {
       if (c.y == 5) on_sum += p.z * p.w;
-      if (c.x == 5) sum += lg_adaptive_illuminance(lum, L, LG_LID_TABLE_ARGS, angles, luts, pc, u, v, n, p.z, p.w, tol) * (p.z * p.w);
+      if (c.x == 5) {
+        if (quadratic) {
+          /* A rectangle's moments from its corner. */
+          const float a = p.z, b = p.w;
+          const float rect[6] = {a * b, 0.5f * a * a * b, 0.5f * a * b * b, a * a * a * b / 3.0f, a * b * b * b / 3.0f,
+                                 0.25f * a * a * b * b};
+          lg_add_moments(lit_m, rect, (float2)(p.x, p.y) - half_cell);
+        } else {
+          sum += lg_adaptive_illuminance(lum, L, LG_LID_TABLE_ARGS, angles, luts, pc, u, v, n, p.z, p.w, tol) * (p.z * p.w);
+        }
+      }
       continue;
     }
     if (level >= LG_LIT_DEPTH) {
       on_sum += c.y == 5 ? p.z * p.w
                          : (c.y == 0 && !region ? 0.0f
-                                                : lg_status_area(F, pc, p.z, p.w, lum->position.xyz, region, false, LG_OCC_TESTS));
+                                                : lg_status_area(F, pc, p.z, p.w, lum->position.xyz, region, false, mask,
+                                                                 0, -1, 0, LG_OCC_TESTS));
       if (c.x > 0 || c.y > 0) {
-        const float lit = lg_status_area(F, pc, p.z, p.w, lum->position.xyz, region, true, LG_OCC_TESTS);
-        if (lit > 0.0f)
-          sum += lg_adaptive_illuminance(lum, L, LG_LID_TABLE_ARGS, angles, luts, pc, u, v, n, p.z, p.w, tol) * lit;
+        float m[6];
+        const float lit = lg_status_area(F, pc, p.z, p.w, lum->position.xyz, region, true, mask, quadratic ? m : 0,
+                                         region ? -1 : bits, 0, LG_OCC_TESTS);
+        if (lit > 0.0f) {
+          if (quadratic) lg_add_moments(lit_m, m, (float2)(p.x, p.y) - half_cell);
+          else sum += lg_adaptive_illuminance(lum, L, LG_LID_TABLE_ARGS, angles, luts, pc, u, v, n, p.z, p.w, tol) * lit;
+        }
       }
       continue;
     }
@@ -677,13 +796,57 @@ LG_INLINE float lg_lit_part_integral(LG_LUM_SPACE const lg_luminaire* lum, lg_li
       }
   }
   *on_area = on_sum;
+  if (quadratic && lit_m[0] > 0.0f) {
+    /* E(x, y) = a + b x + c y + d x^2 + e y^2 + f x y about the cell centre, from point values at
+     * the centre, the side midpoints and the corners; the constant is set so that the model's
+     * mean over the cell is the cell's own mean (the far rule, which models the table's kinks
+     * and the geometric factor exactly). The remaining error is of third order in the cell's
+     * size over the distance (docs/geometry.md). */
+    const float hx = 0.5f * F.du, hy = 0.5f * F.dv;
+    const float3 mid = corner + hx * u + hy * v;
+#define LG_E_AT(x, y) lg_point_illuminance(lum, L, LG_LID_TABLE_ARGS, angles, luts, mid + (x) * u + (y) * v, n)
+    const float e0 = LG_E_AT(0.0f, 0.0f);
+    const float exp_ = LG_E_AT(hx, 0.0f), exm = LG_E_AT(-hx, 0.0f), eyp = LG_E_AT(0.0f, hy), eym = LG_E_AT(0.0f, -hy);
+    const float epp = LG_E_AT(hx, hy), epm = LG_E_AT(hx, -hy), emp = LG_E_AT(-hx, hy), emm = LG_E_AT(-hx, -hy);
+#undef LG_E_AT
+    const float b = (exp_ - exm) / (2.0f * hx), c = (eyp - eym) / (2.0f * hy);
+    const float d = (exp_ - 2.0f * e0 + exm) / (2.0f * hx * hx), e = (eyp - 2.0f * e0 + eym) / (2.0f * hy * hy);
+    const float f = (epp - epm - emp + emm) / (4.0f * hx * hy);
+    const float a = cell_mean - d * hx * hx / 3.0f - e * hy * hy / 3.0f;
+    sum = a * lit_m[0] + b * lit_m[1] + c * lit_m[2] + d * lit_m[3] + e * lit_m[4] + f * lit_m[5];
+  }
   return sum;
 }
 
+/* A box is convex: a segment from a point on one of its faces toward the side the face looks
+ * at cannot enter it. So a cell on an obstacle's face (u_axis.w: its box, -1 for room faces)
+ * drops its own box from the candidates of a source in front of the face's plane. */
+LG_INLINE ulong lg_own_box(const lg_face F, float3 corner, float3 source) {
+  const int k = (int)F.u_axis.w;
+  if (k < 0 || k >= 64 || dot(F.normal.xyz, source - corner) <= 0.0f) return 0;
+  return (ulong)1 << k;
+}
+
+/* The boxes that can shade some part of the cell at `corner` from `source` (lg_candidates). */
+LG_INLINE ulong lg_cell_mask(const lg_face F, float3 corner, float3 source, const lg_occlusion occ,
+                             __global const lg_box* boxes) {
+  if (!lg_mask_mode(occ)) return 0;
+  const float3 centre = corner + (0.5f * F.du) * F.u_axis.xyz + (0.5f * F.dv) * F.v_axis.xyz;
+  return lg_candidates(centre, source, 0.5f * hypot(F.du, F.dv), occ, boxes) & ~lg_own_box(F, corner, source);
+}
+
+/* The same among the boxes of `within` (the candidates of a group of cells around this one). */
+LG_INLINE ulong lg_cell_mask_in(const lg_face F, float3 corner, float3 source, ulong within, __global const lg_box* boxes) {
+  const float3 centre = corner + (0.5f * F.du) * F.u_axis.xyz + (0.5f * F.dv) * F.v_axis.xyz;
+  return lg_candidates_in(centre, source, 0.5f * hypot(F.du, F.dv), within & ~lg_own_box(F, corner, source), boxes);
+}
+
 /* A whole cell as one source sees it: 1 lit, 0 dark, 2 cut by a shadow edge. */
-LG_INLINE int lg_cell_visibility(const lg_face F, float3 corner, float3 source, LG_OCC_TEST_PARAMS) {
+LG_INLINE int lg_cell_visibility(const lg_face F, float3 corner, float3 source, ulong mask, LG_OCC_TEST_PARAMS) {
   if (occ.boxes + occ.walls == 0) return 1;
-  const int lit = lg_classify(F, corner, F.du, F.dv, source, false, LG_OCC_TESTS).x;
+  if (lg_mask_mode(occ) && mask == 0) return 1;
+  int bits;
+  const int lit = lg_classify(F, corner, F.du, F.dv, source, false, mask, &bits, LG_OCC_TESTS).x;
   return lit == 5 ? 1 : (lit == 0 ? 0 : 2);
 }
 
@@ -761,7 +924,8 @@ __kernel void lg_direct_far(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE con
                                              F.normal.xyz, F.du, F.dv, false, &screen, &split, &modelled);
 #ifdef LG_OCCLUSION
       {
-        const int seen = lg_cell_visibility(F, corner, lums[k].position.xyz, LG_OCC_TESTS);
+        const int seen = lg_cell_visibility(F, corner, lums[k].position.xyz,
+                                            lg_cell_mask(F, corner, lums[k].position.xyz, occ, boxes), LG_OCC_TESTS);
         if (seen == 0) continue;
         if (seen == 2) {
           err = INFINITY;
@@ -896,6 +1060,29 @@ __kernel void lg_direct_far8(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE co
   const int8 partial = (area > 0.0f) & (area < 0.99999f * F.du * F.dv);
   const int8 valid = (local_index < (int8)(F.nu * F.nv)) & (area > 0.0f) & ~partial;
   const bool occluded = occ.boxes + occ.walls > 0;
+  /* The sphere around the work item's cells: a source no box comes near as seen from it skips
+   * the lanes' own tests (lg_candidates; the lanes' cells lie within grho of gc). */
+  float3 gc = (float3)(0.0f);
+  float grho = 0.0f;
+  if (occluded && lg_mask_mode(occ)) {
+    float px[8], py[8], pz[8];
+    int ok[8];
+    const int8 iv0 = local_index / (int8)(F.nu);
+    const int8 iu0 = local_index - iv0 * (int8)(F.nu);
+    const float8 u0 = (convert_float8(iu0) + 0.5f) * F.du, v0 = (convert_float8(iv0) + 0.5f) * F.dv;
+    vstore8(F.origin.x + u0 * F.u_axis.x + v0 * F.v_axis.x, 0, px);
+    vstore8(F.origin.y + u0 * F.u_axis.y + v0 * F.v_axis.y, 0, py);
+    vstore8(F.origin.z + u0 * F.u_axis.z + v0 * F.v_axis.z, 0, pz);
+    vstore8(valid, 0, ok);
+    float3 lo = (float3)(INFINITY), hi = (float3)(-INFINITY);
+    for (int j = 0; j < 8; ++j)
+      if (ok[j]) {
+        lo = fmin(lo, (float3)(px[j], py[j], pz[j]));
+        hi = fmax(hi, (float3)(px[j], py[j], pz[j]));
+      }
+    gc = 0.5f * (lo + hi);
+    grho = length(0.5f * (hi - lo)) + 0.5f * hypot(F.du, F.dv);
+  }
 #else
   const int8 valid = local_index < (int8)(F.nu * F.nv);
 #endif
@@ -1067,7 +1254,11 @@ __kernel void lg_direct_far8(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE co
         bound = select(bound * share, (float8)(0.0f), share <= 0.0f);
       }
 #ifdef LG_OCCLUSION
-      if (occluded) {
+      const ulong group_mask = occluded && lg_mask_mode(occ)
+                                   ? lg_candidates(gc, lum->position.xyz, grho, occ, boxes) &
+                                         ~lg_own_box(F, F.origin.xyz, lum->position.xyz)
+                                   : 0;
+      if (occluded && (!lg_mask_mode(occ) || group_mask != 0)) {
         float vals[8], px[8], py[8], pz[8], seen[8];
         int ok[8];
         vstore8(value, 0, vals);
@@ -1079,7 +1270,9 @@ __kernel void lg_direct_far8(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE co
           seen[j] = 1.0f;
           if (!ok[j] || vals[j] == 0.0f) continue;
           const float3 corner = (float3)(px[j], py[j], pz[j]) - (0.5f * F.du) * F.u_axis.xyz - (0.5f * F.dv) * F.v_axis.xyz;
-          seen[j] = (float)lg_cell_visibility(F, corner, lum->position.xyz, LG_OCC_TESTS);
+          seen[j] = (float)lg_cell_visibility(F, corner, lum->position.xyz,
+                                              lg_mask_mode(occ) ? lg_cell_mask_in(F, corner, lum->position.xyz, group_mask, boxes) : 0,
+                                              LG_OCC_TESTS);
         }
         const float8 sv = vload8(0, seen);
         value = select(value, (float8)(0.0f), sv != 1.0f);
@@ -1190,14 +1383,23 @@ __kernel void lg_direct_refine(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE 
       {
         const float area = cell_area[t];
         const bool part = lg_is_partial(F, area);
-        const int seen = part ? 2 : lg_cell_visibility(F, corner, lums[k].position.xyz, LG_OCC_TESTS);
+        const ulong mask = lg_cell_mask(F, corner, lums[k].position.xyz, occ, boxes);
+        const int seen = part ? 2 : lg_cell_visibility(F, corner, lums[k].position.xyz, mask, LG_OCC_TESTS);
         if (seen == 0) continue;
         if (seen == 2) {
           /* The mean over the cell's part on the face of the light that reaches it. */
           const float part_tol = w > 0.0f ? fmax(share, LG_CURV_TOL * fabs(far_value) * w) / w : 0.0f;
           float on_area;
+          /* Where the cell would need no refinement in full light (no near field, the far rule's
+           * bound within its share, no part plane across it), the light on its lit part comes
+           * from a quadratic model of E; elsewhere from the adaptive mean of every lit part. */
+          const float3 dc = centre - lums[k].position.xyz;
+          const bool smooth = !lg_is_near_of(&lums[k], s, dot(dc, dc)) && !(w * screen > share) &&
+                              (lums[k].share == LG_SHARE_ALL ||
+                               fabs(dot(lums[k].facing.xyz, dc)) >= fabs(dot(lums[k].facing.xyz, u)) * F.du +
+                                                                         fabs(dot(lums[k].facing.xyz, v)) * F.dv);
           const float lit = lg_lit_part_integral(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, F, corner, part, part_tol,
-                                                 &on_area, LG_OCC_TESTS);
+                                                 &on_area, mask, smooth, far_value, LG_OCC_TESTS);
           /* A partial cell's part as the subdivision saw it: the mean of a smooth E over it
            * differs from the mean over the exact part only to second order. */
           const float norm = part ? (on_area > 0.0f ? on_area : area) : F.du * F.dv;

@@ -95,6 +95,67 @@ inline bool lg_segment_blocked(float3 a, float3 b, const lg_occlusion g, __globa
   return false;
 }
 
+/* The direct kernels' fast path (docs/geometry.md, "Occlusion in the direct stage"): in a
+ * scene of at most LG_MASK_BOXES boxes and no occluding walls, every segment from a point of a
+ * cell to a source stays within rho (the cell's half diagonal) of the segment from the cell's
+ * centre: a point a' + t (b - a') and a + t (b - a) differ by (1 - t) |a' - a|. So only boxes
+ * that come within rho of that one segment can shade any part of the cell (lg_box_touches),
+ * and the segments of the cell are tested against those boxes alone, with no grid walk. Most
+ * cells have none: they are lit without a single box test. */
+#define LG_MASK_BOXES 64
+inline bool lg_mask_mode(const lg_occlusion g) { return g.walls == 0 && g.boxes <= LG_MASK_BOXES; }
+
+/* Whether the segment a + t d, t in [0, 1], meets box k grown by `grow` on every side (its
+ * own frame: the slab test of lg_item_blocks). The grown box holds every point within `grow`
+ * of the box, so a segment that stays within `grow` of this one can only enter the box if this
+ * one enters the grown box. */
+inline bool lg_box_touches(const lg_box o, float3 a, float3 d, float grow) {
+  const float c = o.centre.w, s = o.halves.w;
+  const float rx = a.x - o.centre.x, ry = a.y - o.centre.y;
+  const float p[3] = {c * rx + s * ry, -s * rx + c * ry, a.z - o.centre.z};
+  const float q[3] = {c * d.x + s * d.y, -s * d.x + c * d.y, d.z};
+  const float h[3] = {o.halves.x + grow, o.halves.y + grow, o.halves.z + grow};
+  float t0 = 0.0f, t1 = 1.0f;
+  for (int i = 0; i < 3; ++i) {
+    if (fabs(q[i]) < 1e-30f) {
+      if (fabs(p[i]) >= h[i]) return false;
+      continue;
+    }
+    const float inv = 1.0f / q[i];
+    const float ta = (-h[i] - p[i]) * inv, tb = (h[i] - p[i]) * inv;
+    t0 = fmax(t0, fmin(ta, tb));
+    t1 = fmin(t1, fmax(ta, tb));
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+/* The boxes among `within` (a mask) that come within rho of the segment a-b. */
+inline ulong lg_candidates_in(float3 a, float3 b, float rho, ulong within, __global const lg_box* boxes) {
+  ulong m = 0;
+  const float3 d = b - a;
+  for (int k = 0; within != 0; ++k, within >>= 1)
+    if ((within & 1) && lg_box_touches(boxes[k], a, d, rho + 1e-3f /* a margin for float rounding */)) m |= (ulong)1 << k;
+  return m;
+}
+
+inline ulong lg_candidates(float3 a, float3 b, float rho, const lg_occlusion g, __global const lg_box* boxes) {
+  return lg_candidates_in(a, b, rho, g.boxes >= 64 ? ~(ulong)0 : (((ulong)1 << g.boxes) - 1), boxes);
+}
+
+/* Whether the segment a-b is blocked: by the candidate boxes of `mask` in mask mode, else by the
+ * grid walk. */
+inline bool lg_blocked_by(float3 a, float3 b, ulong mask, const lg_occlusion g, __global const lg_box* boxes,
+                          __global const lg_wall* walls, __global const int* cell_start, __global const int* cell_items) {
+  if (!lg_mask_mode(g)) return lg_segment_blocked(a, b, g, boxes, walls, cell_start, cell_items);
+  if (mask == 0) return false;
+  const float3 d = b - a;
+  const float len = length(d);
+  for (int k = 0; mask != 0; ++k, mask >>= 1)
+    if ((mask & 1) && lg_item_blocks(k, a, d, len, boxes, walls)) return true;
+  return false;
+}
+
 /* Whether p lies strictly inside one of the boxes (the grid cell under p lists them). */
 inline bool lg_in_a_box(float3 p, const lg_occlusion g, __global const lg_box* boxes, __global const int* cell_start,
                         __global const int* cell_items) {

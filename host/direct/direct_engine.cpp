@@ -155,8 +155,11 @@ OccludedGeometry make_occluded_geometry(const Scene& scene, const std::vector<Sc
     const SceneFace& f = faces[k];
     // normal.w: the region tests a sample point of a partial cell takes (kernels/direct.cl, lg_on_face).
     const int region = (f.region.empty() ? 0 : 1) + (f.holes.empty() ? 0 : 2);
-    const lg_face d = face_record(f.origin, f.u_axis, f.v_axis, f.normal, f.du, f.dv, f.nu, f.nv, f.kind == FaceKind::wall,
-                                  scene.workplane_height, luminaire_plane, region, first);
+    lg_face d = face_record(f.origin, f.u_axis, f.v_axis, f.normal, f.du, f.dv, f.nu, f.nv, f.kind == FaceKind::wall,
+                            scene.workplane_height, luminaire_plane, region, first);
+    // u_axis.w: the obstacle (the occluders' box) the face belongs to, -1 for a room face: a
+    // point on a box's face never sees its own box in front of the face (lg_own_box).
+    d.u_axis.s[3] = static_cast<float>(f.obstacle);
     g.cell_area.resize(static_cast<std::size_t>(d.first_texel), 0.0f);
     if (parts[k].empty()) {
       g.cell_area.resize(g.cell_area.size() + f.texel_count(), static_cast<float>(f.du * f.dv));
