@@ -943,6 +943,30 @@ __kernel void lg_direct_far(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE con
   bound_lux[t] = err;
 }
 
+#ifdef LG_OCCLUSION
+/* lg_box_touches for the eight segments from (ax, ay, az) to b: -1 in the lanes that meet the
+ * box grown by `grow`. */
+LG_INLINE int8 lg_box_touches8(const lg_box o, float8 ax, float8 ay, float8 az, float3 b, float grow) {
+  const float c = o.centre.w, s = o.halves.w;
+  const float8 rx = ax - o.centre.x, ry = ay - o.centre.y;
+  const float8 dx = b.x - ax, dy = b.y - ay, dz = b.z - az;
+  const float8 p[3] = {c * rx + s * ry, -s * rx + c * ry, az - o.centre.z};
+  const float8 q[3] = {c * dx + s * dy, -s * dx + c * dy, dz};
+  const float h[3] = {o.halves.x + grow, o.halves.y + grow, o.halves.z + grow};
+  float8 t0 = 0.0f, t1 = 1.0f;
+  int8 out = (int8)(0);
+  for (int i = 0; i < 3; ++i) {
+    const int8 flat = fabs(q[i]) < 1e-30f;
+    out |= flat & (fabs(p[i]) >= h[i]);
+    const float8 inv = 1.0f / select(q[i], (float8)(1.0f), flat);
+    const float8 ta = (-h[i] - p[i]) * inv, tb = (h[i] - p[i]) * inv;
+    t0 = select(fmax(t0, fmin(ta, tb)), t0, flat);
+    t1 = select(fmin(t1, fmax(ta, tb)), t1, flat);
+  }
+  return ~out & (t0 <= t1);
+}
+#endif
+
 /* float8 lg_curvature_bound (same operations, lane by lane; the table reads are gathers). */
 LG_INLINE float8 lg_gather8(__global const float* t, int8 index) {
   int iv[8];
@@ -1266,13 +1290,25 @@ __kernel void lg_direct_far8(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE co
         vstore8(cy, 0, py);
         vstore8(cz, 0, pz);
         vstore8(valid & in_band, 0, ok);
+        /* Each lane's candidate boxes, eight lanes at a time per box of the group's. */
+        ulong lane_mask[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+        if (lg_mask_mode(occ)) {
+          const float grow = 0.5f * hypot(F.du, F.dv) + 1e-3f;
+          ulong gm = group_mask;
+          for (int k = 0; gm != 0; ++k, gm >>= 1) {
+            if (!(gm & 1)) continue;
+            int hits[8];
+            vstore8(lg_box_touches8(boxes[k], cx, cy, cz, lum->position.xyz, grow), 0, hits);
+            for (int j = 0; j < 8; ++j)
+              if (hits[j]) lane_mask[j] |= (ulong)1 << k;
+          }
+        }
         for (int j = 0; j < 8; ++j) {
           seen[j] = 1.0f;
           if (!ok[j] || vals[j] == 0.0f) continue;
+          if (lg_mask_mode(occ) && lane_mask[j] == 0) continue;
           const float3 corner = (float3)(px[j], py[j], pz[j]) - (0.5f * F.du) * F.u_axis.xyz - (0.5f * F.dv) * F.v_axis.xyz;
-          seen[j] = (float)lg_cell_visibility(F, corner, lum->position.xyz,
-                                              lg_mask_mode(occ) ? lg_cell_mask_in(F, corner, lum->position.xyz, group_mask, boxes) : 0,
-                                              LG_OCC_TESTS);
+          seen[j] = (float)lg_cell_visibility(F, corner, lum->position.xyz, lane_mask[j], LG_OCC_TESTS);
         }
         const float8 sv = vload8(0, seen);
         value = select(value, (float8)(0.0f), sv != 1.0f);
