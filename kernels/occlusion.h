@@ -25,28 +25,36 @@
 
 #if defined(LG_OCCLUSION) || defined(LG_VISIBILITY)
 
+/* The part [t0, t1] of the segment a + t d, t in [0, 1], inside box o grown by `grow` on every
+ * side (the slab test in the box's own frame); false when it misses the box. */
+inline bool lg_box_span(const lg_box o, float3 a, float3 d, float grow, float* t0_out, float* t1_out) {
+  const float c = o.centre.w, s = o.halves.w;
+  const float rx = a.x - o.centre.x, ry = a.y - o.centre.y;
+  const float p[3] = {c * rx + s * ry, -s * rx + c * ry, a.z - o.centre.z};
+  const float q[3] = {c * d.x + s * d.y, -s * d.x + c * d.y, d.z};
+  const float h[3] = {o.halves.x + grow, o.halves.y + grow, o.halves.z + grow};
+  float t0 = 0.0f, t1 = 1.0f;
+  for (int i = 0; i < 3; ++i) {
+    if (fabs(q[i]) < 1e-30f) {
+      if (fabs(p[i]) >= h[i]) return false;
+      continue;
+    }
+    const float inv = 1.0f / q[i];
+    const float ta = (-h[i] - p[i]) * inv, tb = (h[i] - p[i]) * inv;
+    t0 = fmax(t0, fmin(ta, tb));
+    t1 = fmin(t1, fmax(ta, tb));
+    if (t0 > t1) return false;
+  }
+  *t0_out = t0;
+  *t1_out = t1;
+  return true;
+}
+
 inline bool lg_item_blocks(int k, float3 a, float3 d, float len, __global const lg_box* boxes,
                            __global const lg_wall* walls) {
   if (k >= 0) {
-    const lg_box o = boxes[k];
-    const float c = o.centre.w, s = o.halves.w;
-    const float rx = a.x - o.centre.x, ry = a.y - o.centre.y;
-    const float p[3] = {c * rx + s * ry, -s * rx + c * ry, a.z - o.centre.z};
-    const float q[3] = {c * d.x + s * d.y, -s * d.x + c * d.y, d.z};
-    const float h[3] = {o.halves.x, o.halves.y, o.halves.z};
-    float t0 = 0.0f, t1 = 1.0f;
-    for (int i = 0; i < 3; ++i) {
-      if (fabs(q[i]) < 1e-30f) {
-        if (fabs(p[i]) >= h[i]) return false;
-        continue;
-      }
-      const float inv = 1.0f / q[i];
-      const float ta = (-h[i] - p[i]) * inv, tb = (h[i] - p[i]) * inv;
-      t0 = fmax(t0, fmin(ta, tb));
-      t1 = fmin(t1, fmax(ta, tb));
-      if (t0 >= t1) return false;
-    }
-    return (t1 - t0) * len > LG_OCCLUSION_EPS;
+    float t0, t1;
+    return lg_box_span(boxes[k], a, d, 0.0f, &t0, &t1) && (t1 - t0) * len > LG_OCCLUSION_EPS;
   }
   const float4 w = walls[-1 - k].ends;
   const float ex = w.z - w.x, ey = w.w - w.y;
@@ -110,24 +118,8 @@ inline bool lg_mask_mode(const lg_occlusion g) { return g.walls == 0 && g.boxes 
  * of the box, so a segment that stays within `grow` of this one can only enter the box if this
  * one enters the grown box. */
 inline bool lg_box_touches(const lg_box o, float3 a, float3 d, float grow) {
-  const float c = o.centre.w, s = o.halves.w;
-  const float rx = a.x - o.centre.x, ry = a.y - o.centre.y;
-  const float p[3] = {c * rx + s * ry, -s * rx + c * ry, a.z - o.centre.z};
-  const float q[3] = {c * d.x + s * d.y, -s * d.x + c * d.y, d.z};
-  const float h[3] = {o.halves.x + grow, o.halves.y + grow, o.halves.z + grow};
-  float t0 = 0.0f, t1 = 1.0f;
-  for (int i = 0; i < 3; ++i) {
-    if (fabs(q[i]) < 1e-30f) {
-      if (fabs(p[i]) >= h[i]) return false;
-      continue;
-    }
-    const float inv = 1.0f / q[i];
-    const float ta = (-h[i] - p[i]) * inv, tb = (h[i] - p[i]) * inv;
-    t0 = fmax(t0, fmin(ta, tb));
-    t1 = fmin(t1, fmax(ta, tb));
-    if (t0 > t1) return false;
-  }
-  return true;
+  float t0, t1;
+  return lg_box_span(o, a, d, grow, &t0, &t1);
 }
 
 /* The boxes among `within` (a mask) that come within rho of the segment a-b. */
