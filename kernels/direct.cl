@@ -912,6 +912,8 @@ __kernel void lg_direct_far(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE con
     return;
   }
   const float3 corner = lg_cell_corner(F, t);
+  bool cut = false;
+  float e_all = 0.0f; /* as in lg_direct_far8 */
 #endif
   for (int b = 0; b < luminaire_count; b += lums[b].block) {
     if (!lg_in_band(&lums[b], centre)) continue;
@@ -924,11 +926,13 @@ __kernel void lg_direct_far(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE con
                                              F.normal.xyz, F.du, F.dv, false, &screen, &split, &modelled);
 #ifdef LG_OCCLUSION
       {
+        const float3 dk = centre - lums[k].position.xyz;
+        if (!lg_is_near_of(&lums[k], s, dot(dk, dk))) e_all += lums[k].position.w * value;
         const int seen = lg_cell_visibility(F, corner, lums[k].position.xyz,
                                             lg_cell_mask(F, corner, lums[k].position.xyz, occ, boxes), LG_OCC_TESTS);
         if (seen == 0) continue;
         if (seen == 2) {
-          err = INFINITY;
+          cut = true; /* left to the refine pass; the bound sums the other luminaires' */
           continue;
         }
       }
@@ -939,8 +943,15 @@ __kernel void lg_direct_far(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE con
       err += (near || !modelled) ? INFINITY : lums[k].position.w * screen;
     }
   }
+#ifdef LG_OCCLUSION
+  direct_lux[t] = cut ? e_all : e;
+  /* A cell a shadow edge cuts: -1 - (the bound of the luminaires that light it whole), which
+   * lg_refine_select reads. */
+  bound_lux[t] = cut ? -1.0f - err : err;
+#else
   direct_lux[t] = e;
   bound_lux[t] = err;
+#endif
 }
 
 #ifdef LG_OCCLUSION
@@ -1120,6 +1131,12 @@ __kernel void lg_direct_far8(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE co
   const float s = fmax(F.du, F.dv);
   const float reach = 0.5f * (F.du + F.dv);
   float8 e = 0.0f, err = 0.0f;
+#ifdef LG_OCCLUSION
+  /* e_all: every luminaire's far value whatever it sees, the value a cut cell stores for the
+   * refine pass to correct (lg_direct_refine, cut_only). */
+  int8 cut = (int8)(0);
+  float8 e_all = 0.0f;
+#endif
   for (int b = 0; b < luminaire_count; b += lums[b].block) {
     /* The band of each lane's centre; the block runs when any lane uses it. */
     int8 in_band = (int8)(-1);
@@ -1278,6 +1295,10 @@ __kernel void lg_direct_far8(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE co
         bound = select(bound * share, (float8)(0.0f), share <= 0.0f);
       }
 #ifdef LG_OCCLUSION
+      {
+        const int8 away = ~in_band | (dx * lum->facing.x + dy * lum->facing.y + dz * lum->facing.z < -reach);
+        e_all += select(select(lum->position.w * value, (float8)(0.0f), r2 <= near_r2), (float8)(0.0f), away);
+      }
       const ulong group_mask = occluded && lg_mask_mode(occ)
                                    ? lg_candidates(gc, lum->position.xyz, grho, occ, boxes) &
                                          ~lg_own_box(F, F.origin.xyz, lum->position.xyz)
@@ -1312,7 +1333,8 @@ __kernel void lg_direct_far8(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE co
         }
         const float8 sv = vload8(0, seen);
         value = select(value, (float8)(0.0f), sv != 1.0f);
-        bound = select(select(bound, (float8)(0.0f), sv == 0.0f), (float8)(INFINITY), sv == 2.0f);
+        bound = select(bound, (float8)(0.0f), sv != 1.0f);
+        cut |= (sv == 2.0f) & ~(~in_band | (dx * lum->facing.x + dy * lum->facing.y + dz * lum->facing.z < -reach));
       }
 #endif
       const int8 near = r2 <= near_r2;
@@ -1321,9 +1343,14 @@ __kernel void lg_direct_far8(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE co
       err += select(select(lum->position.w * bound, (float8)(INFINITY), near), (float8)(0.0f), skip);
     }
   }
-  vstore8(select((float8)(0.0f), e, valid), 0, direct_lux + slot0);
 #ifdef LG_OCCLUSION
-  vstore8(select(select((float8)(0.0f), err, valid), (float8)(INFINITY), partial), 0, bound_lux + slot0);
+  vstore8(select((float8)(0.0f), select(e, e_all, cut), valid), 0, direct_lux + slot0);
+#else
+  vstore8(select((float8)(0.0f), e, valid), 0, direct_lux + slot0);
+#endif
+#ifdef LG_OCCLUSION
+  const float8 lanes_bound = select(err, -1.0f - err, cut); /* as lg_direct_far: cut cells negative */
+  vstore8(select(select((float8)(0.0f), lanes_bound, valid), (float8)(INFINITY), partial), 0, bound_lux + slot0);
 #else
   vstore8(select((float8)(0.0f), err, valid), 0, bound_lux + slot0);
 #endif
@@ -1355,7 +1382,17 @@ __kernel void lg_refine_select(LG_FACE_SPACE const lg_face* faces, __global cons
   const int t = (int)get_global_id(0);
   if (t >= slot_count) return;
   const int f = lg_face_of(faces, t);
-  if (bound_lux[t] > lg_texel_tolerance(direct_lux[t], face_max[f])) list[atomic_inc(count)] = t;
+  const float tol = lg_texel_tolerance(direct_lux[t], face_max[f]);
+#ifdef LG_OCCLUSION
+  /* A cell a shadow edge cuts is always recomputed: only its cut luminaires (listed as -1 - t)
+   * when the others' far values already meet the tolerance, else every luminaire. */
+  const float bound = bound_lux[t];
+  if (bound < 0.0f) {
+    list[atomic_inc(count)] = -1.0f - bound > tol ? t : -1 - t;
+    return;
+  }
+#endif
+  if (bound_lux[t] > tol) list[atomic_inc(count)] = t;
 }
 
 /* Recomputes the listed texels: for every luminaire, the sub-cell integral when its near field
@@ -1371,7 +1408,12 @@ __kernel void lg_direct_refine(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE 
                                __global float* direct_lux LG_OCC_PARAMS) {
   const int i = (int)get_global_id(0);
   if (i >= count[0]) return;
+#ifdef LG_OCCLUSION
+  const bool cut_only = list[i] < 0;
+  const int t = cut_only ? -1 - list[i] : list[i]; /* a slot index */
+#else
   const int t = list[i]; /* a slot index */
+#endif
   const int f = lg_face_of(faces, t);
   const lg_face F = faces[f];
   const float3 u = F.u_axis.xyz, v = F.v_axis.xyz, n = F.normal.xyz;
@@ -1379,6 +1421,48 @@ __kernel void lg_direct_refine(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE 
   const float3 centre = corner + (0.5f * F.du) * u + (0.5f * F.dv) * v;
   const float s = fmax(F.du, F.dv);
   const float tol = lg_texel_tolerance(direct_lux[t], face_max[f]);
+#ifdef LG_OCCLUSION
+  if (cut_only) {
+    /* The far pass stored every luminaire's far value, and the far values of those that light
+     * the cell whole meet the tolerance. So take off the far value of each luminaire that does
+     * not light the cell whole here and add the light of those a shadow edge cuts, over their
+     * lit parts. Which ones those are is decided here alone, so a segment that grazes an edge,
+     * seen one way by the far pass and the other here, is still counted once. None of them holds
+     * the cell in its near field (the far pass then asks for every luminaire). */
+    float e = direct_lux[t];
+    const float reach = 0.5f * (F.du + F.dv);
+    for (int b = 0; b < luminaire_count; b += lums[b].block) {
+      if (!lg_in_band(&lums[b], centre)) continue;
+      for (int k = b; k < b + lums[b].block; ++k) {
+        if (lg_faces_away(&lums[k], centre, reach)) continue;
+        const ulong mask = lg_cell_mask(F, corner, lums[k].position.xyz, occ, boxes);
+        const int seen = lg_cell_visibility(F, corner, lums[k].position.xyz, mask, LG_OCC_TESTS);
+        if (seen == 1) continue;
+        const lg_lid L = lids[lums[k].lid];
+        const float w = lums[k].position.w;
+        float screen;
+        float4 split;
+        bool modelled;
+        const float far_value = lg_far_illuminance(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, centre, u, v, n, F.du,
+                                                   F.dv, false, &screen, &split, &modelled);
+        e -= w * far_value;
+        if (seen == 0) continue;
+        const float3 dc = centre - lums[k].position.xyz;
+        const bool smooth = modelled && !lg_is_near_of(&lums[k], s, dot(dc, dc)) && !(w * screen > tol) &&
+                            (lums[k].share == LG_SHARE_ALL ||
+                             fabs(dot(lums[k].facing.xyz, dc)) >= fabs(dot(lums[k].facing.xyz, u)) * F.du +
+                                                                       fabs(dot(lums[k].facing.xyz, v)) * F.dv);
+        float on_area;
+        const float lit = lg_lit_part_integral(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, F, corner, false,
+                                               LG_CURV_TOL * fabs(far_value), &on_area, mask, smooth, far_value,
+                                               LG_OCC_TESTS);
+        e += w * lit / (F.du * F.dv);
+      }
+    }
+    direct_lux[t] = e;
+    return;
+  }
+#endif
   /* The far values and bounds of the first LG_REFINE_CACHE luminaires are kept for the second
    * pass; beyond that they are computed again. */
   float cached_value[LG_REFINE_CACHE], cached_screen[LG_REFINE_CACHE];
