@@ -56,5 +56,18 @@ assert s["radiosity"]["patches"] > 1000, s["radiosity"]
 for name in ("ceiling", "walls", "workplane"):
     v = s["surfaces"][name]
     assert v["indirect_lux"] > 0 and abs(v["mean_lux"] - v["direct_lux"] - v["indirect_lux"]) < 1e-6 * v["mean_lux"], (name, v)
+# The task area on desk-1's top (rect [0.7, 1.1, 2.3, 1.9] at 0.75 m, the desk's height): its
+# 5 x 3 points lie on the box's top face and see the luminaires above it, with the same lookup,
+# visibility and gather as the sensor "desk-1 centre" at the same point (1.5, 1.5, 0.75).
+import csv
+rows = list(csv.DictReader(open(os.path.join(sys.argv[1], "radiosity", "area_desk-1.csv"))))
+assert len(rows) == 15 and all(float(r["z"]) == 0.75 for r in rows), len(rows)
+centre = [r for r in rows if abs(float(r["x"]) - 1.5) < 1e-9 and abs(float(r["y"]) - 1.5) < 1e-9]
+sensor = [x for x in s["sensors"] if x["name"] == "desk-1 centre"][0]
+assert len(centre) == 1 and abs(float(centre[0]["E_lux"]) - sensor["lux"]) < 1e-4 * sensor["lux"], (centre, sensor)
+assert s["areas"]["desk-1"]["Emin"] > 0.3 * s["areas"]["desk-1"]["Em"], s["areas"]["desk-1"]  # lit, not inside the box
+# The wing desk's seat sees the main wing's luminaires only past the L's corner: the others are hidden.
+seat = s["observers"]["wing desk seat"]
+assert any("hidden" in w for w in seat["warnings"]), seat
 PY
 echo "outline outputs: ok"
