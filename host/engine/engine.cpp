@@ -1,4 +1,5 @@
 // The public Engine: scene -> photometry -> device -> solve -> results (one direction only).
+#include <luxgrid/areas.hpp>
 #include <luxgrid/engine.hpp>
 #include <luxgrid/error.hpp>
 #include <luxgrid/geometry.hpp>
@@ -27,6 +28,21 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
+// The radiosity gather holds a row per point (sensors and the design checks' probes) of a
+// value per patch, 8 bytes each on the host and the device together: refuse, before anything is
+// allocated, a request over 1 GiB.
+void check_gather_budget(const Scene& scene, long long patches) {
+  const long double points = static_cast<long double>(scene.sensors.size() + evaluation_point_count(scene));
+  const long double bytes = points * static_cast<long double>(patches) * 8.0L;
+  constexpr long double limit = 1024.0L * 1024.0L * 1024.0L;
+  if (bytes <= limit) return;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%.0Lf points gathered from %lld patches need %.1Lf GiB (limit 1 GiB)", points, patches,
+                bytes / limit);
+  throw InputError(scene.name + ": /sensors, /areas, /observers: " + buf +
+                   " in radiosity mode; use fewer sensors or areas, fixed view azimuths, or a larger /patch_size");
+}
+
 // The radiosity mode's matrices grow with the square of the patch count: refuse, before
 // anything is allocated, a patch size that would not fit (the message suggests the smallest
 // patch size that does).
@@ -35,7 +51,10 @@ void check_patch_budget(const Scene& scene, double workplane_height, double lumi
     return detail::requested_patch_count(scene.room, workplane_height, luminaire_plane_height, p);
   };
   const long long n = count(scene.patch_size);
-  if (n <= detail::k_max_radiosity_patches) return;
+  if (n <= detail::k_max_radiosity_patches) {
+    check_gather_budget(scene, n);
+    return;
+  }
   double lo = scene.patch_size, hi = 2.0;
   for (int i = 0; i < 60; ++i) {
     const double mid = 0.5 * (lo + hi);
@@ -62,7 +81,10 @@ void check_any_patch_budget(const Scene& scene) {
     return detail::requested_any_patch_count(probe, faces);
   };
   const long long n = count(scene.patch_size);
-  if (n <= detail::k_max_radiosity_patches) return;
+  if (n <= detail::k_max_radiosity_patches) {
+    check_gather_budget(scene, n);
+    return;
+  }
   double suggestion = scene.patch_size;
   while (count(suggestion) > detail::k_max_radiosity_patches && suggestion < 2.0) suggestion *= 1.05;
   char given[32], buf[32];

@@ -128,4 +128,14 @@ AreaGrid surrounding_grid(const Scene& scene, const CalculationArea& area) {
   });
 }
 
+std::size_t evaluation_point_count(const Scene& scene) {
+  std::size_t n = 0;
+  for (const CalculationArea& a : scene.areas) {
+    n += 3 * area_grid(scene, a).points.size();
+    if (a.task) n += surrounding_grid(scene, a).points.size();
+  }
+  for (const Observer& o : scene.observers) n += o.view_azimuth_deg ? 1 : 24;
+  return n;
+}
+
 }  // namespace luxgrid

@@ -339,6 +339,13 @@ void check_design_checks(const Scene& s, const std::string& where) {
            g.nx == 0 ? "the border of " + number(a.border) + " m leaves no area"
                      : "holds no calculation point (the area lies inside an obstacle, or its border leaves none)");
   }
+  // Every point is a device probe and, in radiosity mode, a row of the gather: bounded here,
+  // before anything is allocated (the engine also budgets the gather's memory).
+  if (const std::size_t points = evaluation_point_count(s); points > k_max_evaluation_points)
+    fail(where, s.areas.empty() ? "/observers" : "/areas",
+         "the areas and observers ask for " + scene_text::count(static_cast<long double>(points)) +
+             " evaluation points (limit " + std::to_string(k_max_evaluation_points) +
+             "); use fewer or smaller areas, or fixed view azimuths instead of \"all\"");
   std::map<std::string, std::size_t> observer_names;
   for (std::size_t i = 0; i < s.observers.size(); ++i) {
     const Observer& o = s.observers[i];

@@ -5,6 +5,7 @@
 /// task's immediate surrounding keep. Pure geometry, no device: the engine evaluates the points.
 #include <luxgrid/scene.hpp>
 
+#include <cstddef>
 #include <vector>
 
 namespace luxgrid {
@@ -35,6 +36,14 @@ AreaGrid area_grid(const Scene& scene, const CalculationArea& area);
 /// task (points whose distance from the task lies in (0, surrounding]), clipped to the room, on
 /// the rule's grid over the band's bounding box. Empty when the band holds no point.
 AreaGrid surrounding_grid(const Scene& scene, const CalculationArea& area);
+
+/// How many points the design checks evaluate at most: per area its E points and, above each,
+/// an Ez and an Eh point, plus a task's surrounding points; per observer one vertical plane
+/// per azimuth (24 for "all"). Counted without evaluating anything.
+std::size_t evaluation_point_count(const Scene& scene);
+
+/// Limit on evaluation_point_count (bad input above it).
+inline constexpr std::size_t k_max_evaluation_points = 200000;
 
 /// EN 12464-1's requirement on the immediate surrounding for a task requirement Em (lx):
 /// >= 750 -> 500, >= 500 -> 300, >= 300 -> 200, >= 200 -> 150, else the task's own value.

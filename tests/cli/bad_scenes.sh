@@ -224,5 +224,28 @@ expect_refused azimuth_word "azimuth_word.json: /observers/0/view_azimuth_deg: "
 reset; ROOM="$ROOM"' "observers": [{"name": "o", "position": [3, 2, 1.2]}],'; scene azimuth_missing.json
 expect_refused azimuth_missing "azimuth_missing.json: /observers/0/view_azimuth_deg: " "required key is missing"
 
+# Budgets, checked before anything is allocated. 1024 areas of 5 x 3 points and 200 "all"
+# observers: 1024 * 45 + 200 * 24 = 50 880 points, within the 200 000; 5000 such areas are not.
+areas_json() {  # areas_json N: N areas over the whole room
+  python3 -c "import json,sys; print(json.dumps([{'name': 'a%d' % i, 'rect': [0, 0, 6, 4]} for i in range(int(sys.argv[1]))]))" "$1"
+}
+observers_json() {  # observers_json N: N observers scanning every azimuth
+  python3 -c "import json,sys; print(json.dumps([{'name': 'o%d' % i, 'position': [3, 2, 1.2], 'view_azimuth_deg': 'all'} for i in range(int(sys.argv[1]))]))" "$1"
+}
+sensors_json() {  # sensors_json N
+  python3 -c "import json,sys; print(json.dumps([{'name': 's%d' % i, 'position': [3, 2, 1.0]} for i in range(int(sys.argv[1]))]))" "$1"
+}
+reset; ROOM="$ROOM"' "areas": '"$(areas_json 1025)"','; scene too_many_areas.json
+expect_refused too_many_areas "too_many_areas.json: /areas: " "1025 areas (limit 1024)"
+# 1000 areas of 9 x 5 points over the room (135 with their Ez and Eh points) and 4000 observers
+# of 24 azimuths: 135 000 + 96 000 = 231 000 points, over the 200 000.
+reset; ROOM="$ROOM"' "areas": '"$(areas_json 1000)"', "observers": '"$(observers_json 4000)"','; scene too_many_points.json
+expect_refused too_many_points "too_many_points.json: /areas: " "ask for 231000 evaluation points (limit 200000)"
+# In radiosity mode the gather holds a value per point and patch: 90 000 sensors and the
+# patches of the 6 x 4 x 3 m room at 0.25 m need more than 1 GiB.
+reset; SIZES='"texel_size": 0.1, "patch_size": 0.25, "maintenance_factor": 0.8, "indirect": "radiosity",'
+ROOM="$ROOM"' "sensors": '"$(sensors_json 90000)"','; scene gather_budget.json
+expect_refused gather_budget "" "GiB (limit 1 GiB) in radiosity mode"
+
 echo "$n cases, $failures failed"
 [ "$failures" -eq 0 ]
