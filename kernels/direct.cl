@@ -829,17 +829,12 @@ LG_INLINE ulong lg_own_box(const lg_face F, float3 corner, float3 source) {
 
 /* The boxes that can shade some part of the cell at `corner` from `source` (lg_candidates). */
 LG_INLINE ulong lg_cell_mask(const lg_face F, float3 corner, float3 source, const lg_occlusion occ,
-                             __global const lg_box* boxes) {
+                             __global const lg_box* boxes, __global const lg_wall* walls) {
   if (!lg_mask_mode(occ)) return 0;
   const float3 centre = corner + (0.5f * F.du) * F.u_axis.xyz + (0.5f * F.dv) * F.v_axis.xyz;
-  return lg_candidates(centre, source, 0.5f * hypot(F.du, F.dv), occ, boxes) & ~lg_own_box(F, corner, source);
+  return lg_candidates(centre, source, 0.5f * hypot(F.du, F.dv), occ, boxes, walls) & ~lg_own_box(F, corner, source);
 }
 
-/* The same among the boxes of `within` (the candidates of a group of cells around this one). */
-LG_INLINE ulong lg_cell_mask_in(const lg_face F, float3 corner, float3 source, ulong within, __global const lg_box* boxes) {
-  const float3 centre = corner + (0.5f * F.du) * F.u_axis.xyz + (0.5f * F.dv) * F.v_axis.xyz;
-  return lg_candidates_in(centre, source, 0.5f * hypot(F.du, F.dv), within & ~lg_own_box(F, corner, source), boxes);
-}
 
 /* A whole cell as one source sees it: 1 lit, 0 dark, 2 cut by a shadow edge. */
 LG_INLINE int lg_cell_visibility(const lg_face F, float3 corner, float3 source, ulong mask, LG_OCC_TEST_PARAMS) {
@@ -929,7 +924,7 @@ __kernel void lg_direct_far(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE con
         const float3 dk = centre - lums[k].position.xyz;
         if (!lg_is_near_of(&lums[k], s, dot(dk, dk))) e_all += lums[k].position.w * value;
         const int seen = lg_cell_visibility(F, corner, lums[k].position.xyz,
-                                            lg_cell_mask(F, corner, lums[k].position.xyz, occ, boxes), LG_OCC_TESTS);
+                                            lg_cell_mask(F, corner, lums[k].position.xyz, occ, boxes, walls), LG_OCC_TESTS);
         if (seen == 0) continue;
         if (seen == 2) {
           cut = true; /* left to the refine pass; the bound sums the other luminaires' */
@@ -1300,7 +1295,7 @@ __kernel void lg_direct_far8(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE co
         e_all += select(select(lum->position.w * value, (float8)(0.0f), r2 <= near_r2), (float8)(0.0f), away);
       }
       const ulong group_mask = occluded && lg_mask_mode(occ)
-                                   ? lg_candidates(gc, lum->position.xyz, grho, occ, boxes) &
+                                   ? lg_candidates(gc, lum->position.xyz, grho, occ, boxes, walls) &
                                          ~lg_own_box(F, F.origin.xyz, lum->position.xyz)
                                    : 0;
       if (occluded && (!lg_mask_mode(occ) || group_mask != 0)) {
@@ -1318,10 +1313,16 @@ __kernel void lg_direct_far8(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE co
           ulong gm = group_mask;
           for (int k = 0; gm != 0; ++k, gm >>= 1) {
             if (!(gm & 1)) continue;
-            int hits[8];
-            vstore8(lg_box_touches8(boxes[k], cx, cy, cz, lum->position.xyz, grow), 0, hits);
-            for (int j = 0; j < 8; ++j)
-              if (hits[j]) lane_mask[j] |= (ulong)1 << k;
+            if (k < occ.boxes) {
+              int hits[8];
+              vstore8(lg_box_touches8(boxes[k], cx, cy, cz, lum->position.xyz, grow), 0, hits);
+              for (int j = 0; j < 8; ++j)
+                if (hits[j]) lane_mask[j] |= (ulong)1 << k;
+            } else {
+              for (int j = 0; j < 8; ++j)
+                if (lg_wall_near(walls[k - occ.boxes], (float3)(px[j], py[j], pz[j]), lum->position.xyz, grow))
+                  lane_mask[j] |= (ulong)1 << k;
+            }
           }
         }
         for (int j = 0; j < 8; ++j) {
@@ -1409,7 +1410,7 @@ __kernel void lg_direct_refine(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE 
   const int i = (int)get_global_id(0);
   if (i >= count[0]) return;
 #ifdef LG_OCCLUSION
-  const bool cut_only = list[i] < 0;
+  bool cut_only = list[i] < 0;
   const int t = cut_only ? -1 - list[i] : list[i]; /* a slot index */
 #else
   const int t = list[i]; /* a slot index */
@@ -1423,6 +1424,20 @@ __kernel void lg_direct_refine(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE 
   const float tol = lg_texel_tolerance(direct_lux[t], face_max[f]);
 #ifdef LG_OCCLUSION
   if (cut_only) {
+    /* A part of a box or cylinder opening whose plane crosses the cell has a share that turns on
+     * inside it, which the far value's bound does not cover: such a cell recomputes every
+     * luminaire, as it would without shadows. */
+    const float ramp_reach = 0.5f * (F.du + F.dv);
+    for (int b = 0; cut_only && b < luminaire_count; b += lums[b].block) {
+      if (!lg_in_band(&lums[b], centre)) continue;
+      for (int k = b; k < b + lums[b].block; ++k)
+        if (lums[k].share != LG_SHARE_ALL && fabs(dot(lums[k].facing.xyz, centre - lums[k].position.xyz)) < ramp_reach) {
+          cut_only = false;
+          break;
+        }
+    }
+  }
+  if (cut_only) {
     /* The far pass stored every luminaire's far value, and the far values of those that light
      * the cell whole meet the tolerance. So take off the far value of each luminaire that does
      * not light the cell whole here and add the light of those a shadow edge cuts, over their
@@ -1435,7 +1450,7 @@ __kernel void lg_direct_refine(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE 
       if (!lg_in_band(&lums[b], centre)) continue;
       for (int k = b; k < b + lums[b].block; ++k) {
         if (lg_faces_away(&lums[k], centre, reach)) continue;
-        const ulong mask = lg_cell_mask(F, corner, lums[k].position.xyz, occ, boxes);
+        const ulong mask = lg_cell_mask(F, corner, lums[k].position.xyz, occ, boxes, walls);
         const int seen = lg_cell_visibility(F, corner, lums[k].position.xyz, mask, LG_OCC_TESTS);
         if (seen == 1) continue;
         const lg_lid L = lids[lums[k].lid];
@@ -1448,10 +1463,8 @@ __kernel void lg_direct_refine(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE 
         e -= w * far_value;
         if (seen == 0) continue;
         const float3 dc = centre - lums[k].position.xyz;
-        const bool smooth = modelled && !lg_is_near_of(&lums[k], s, dot(dc, dc)) && !(w * screen > tol) &&
-                            (lums[k].share == LG_SHARE_ALL ||
-                             fabs(dot(lums[k].facing.xyz, dc)) >= fabs(dot(lums[k].facing.xyz, u)) * F.du +
-                                                                       fabs(dot(lums[k].facing.xyz, v)) * F.dv);
+        const bool smooth = lums[k].share == LG_SHARE_ALL && modelled && !lg_is_near_of(&lums[k], s, dot(dc, dc)) &&
+                            !(w * screen > tol);
         float on_area;
         const float lit = lg_lit_part_integral(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, F, corner, false,
                                                LG_CURV_TOL * fabs(far_value), &on_area, mask, smooth, far_value,
@@ -1503,7 +1516,7 @@ __kernel void lg_direct_refine(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE 
       {
         const float area = cell_area[t];
         const bool part = lg_is_partial(F, area);
-        const ulong mask = lg_cell_mask(F, corner, lums[k].position.xyz, occ, boxes);
+        const ulong mask = lg_cell_mask(F, corner, lums[k].position.xyz, occ, boxes, walls);
         const int seen = part ? 2 : lg_cell_visibility(F, corner, lums[k].position.xyz, mask, LG_OCC_TESTS);
         if (seen == 0) continue;
         if (seen == 2) {
@@ -1511,13 +1524,13 @@ __kernel void lg_direct_refine(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE 
           const float part_tol = w > 0.0f ? fmax(share, LG_CURV_TOL * fabs(far_value) * w) / w : 0.0f;
           float on_area;
           /* Where the cell would need no refinement in full light (no near field, the far rule's
-           * bound within its share, no part plane across it), the light on its lit part comes
-           * from a quadratic model of E; elsewhere from the adaptive mean of every lit part. */
+           * bound within its share) and the source emits the same way to every side (a point or
+           * a flat opening: the share of a box's or a cylinder's part turns where any part's
+           * plane passes), the light on its lit part comes from a quadratic model of E;
+           * elsewhere from the adaptive mean of every lit part. */
           const float3 dc = centre - lums[k].position.xyz;
-          const bool smooth = !lg_is_near_of(&lums[k], s, dot(dc, dc)) && !(w * screen > share) &&
-                              (lums[k].share == LG_SHARE_ALL ||
-                               fabs(dot(lums[k].facing.xyz, dc)) >= fabs(dot(lums[k].facing.xyz, u)) * F.du +
-                                                                         fabs(dot(lums[k].facing.xyz, v)) * F.dv);
+          const bool smooth = lums[k].share == LG_SHARE_ALL && !lg_is_near_of(&lums[k], s, dot(dc, dc)) &&
+                              !(w * screen > share);
           const float lit = lg_lit_part_integral(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, F, corner, part, part_tol,
                                                  &on_area, mask, smooth, far_value, LG_OCC_TESTS);
           /* A partial cell's part as the subdivision saw it: the mean of a smooth E over it

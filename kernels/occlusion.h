@@ -110,8 +110,30 @@ inline bool lg_segment_blocked(float3 a, float3 b, const lg_occlusion g, __globa
  * that come within rho of that one segment can shade any part of the cell (lg_box_touches),
  * and the segments of the cell are tested against those boxes alone, with no grid walk. Most
  * cells have none: they are lit without a single box test. */
-#define LG_MASK_BOXES 64
-inline bool lg_mask_mode(const lg_occlusion g) { return g.walls == 0 && g.boxes <= LG_MASK_BOXES; }
+#define LG_MASK_ITEMS 64
+inline bool lg_mask_mode(const lg_occlusion g) { return g.boxes + g.walls <= LG_MASK_ITEMS; }
+
+/* Squared distance from p to the segment a-b, and whether two segments cross (floor plan). */
+inline float lg_point_segment_d2(float2 p, float2 a, float2 b) {
+  const float2 ab = b - a;
+  const float l2 = dot(ab, ab);
+  const float t = l2 > 0.0f ? clamp(dot(p - a, ab) / l2, 0.0f, 1.0f) : 0.0f;
+  const float2 d = p - (a + t * ab);
+  return dot(d, d);
+}
+inline float lg_cross2(float2 u, float2 v) { return u.x * v.y - u.y * v.x; }
+
+/* Whether the floor-plan segment a-b comes within `grow` of wall w. A wall stands over the
+ * room's whole height, so a segment that stays within `grow` of a-b can cross it only then. */
+inline bool lg_wall_near(const lg_wall w, float3 a, float3 b, float grow) {
+  const float2 p0 = a.xy, p1 = b.xy, q0 = w.ends.xy, q1 = w.ends.zw;
+  const float d1 = lg_cross2(p1 - p0, q0 - p0), d2 = lg_cross2(p1 - p0, q1 - p0);
+  const float d3 = lg_cross2(q1 - q0, p0 - q0), d4 = lg_cross2(q1 - q0, p1 - q0);
+  if (d1 * d2 <= 0.0f && d3 * d4 <= 0.0f) return true;
+  const float g2 = grow * grow;
+  return lg_point_segment_d2(p0, q0, q1) < g2 || lg_point_segment_d2(p1, q0, q1) < g2 ||
+         lg_point_segment_d2(q0, p0, p1) < g2 || lg_point_segment_d2(q1, p0, p1) < g2;
+}
 
 /* Whether the segment a + t d, t in [0, 1], meets box k grown by `grow` on every side (its
  * own frame: the slab test of lg_item_blocks). The grown box holds every point within `grow`
@@ -122,17 +144,25 @@ inline bool lg_box_touches(const lg_box o, float3 a, float3 d, float grow) {
   return lg_box_span(o, a, d, grow, &t0, &t1);
 }
 
-/* The boxes among `within` (a mask) that come within rho of the segment a-b. */
-inline ulong lg_candidates_in(float3 a, float3 b, float rho, ulong within, __global const lg_box* boxes) {
+/* The items among `within` (a mask: bit k for box k, bit boxes + j for wall j) that come within
+ * rho of the segment a-b. */
+inline ulong lg_candidates_in(float3 a, float3 b, float rho, ulong within, const lg_occlusion g,
+                              __global const lg_box* boxes, __global const lg_wall* walls) {
   ulong m = 0;
   const float3 d = b - a;
-  for (int k = 0; within != 0; ++k, within >>= 1)
-    if ((within & 1) && lg_box_touches(boxes[k], a, d, rho + 1e-3f /* a margin for float rounding */)) m |= (ulong)1 << k;
+  const float grow = rho + 1e-3f; /* a margin for float rounding */
+  for (int k = 0; within != 0; ++k, within >>= 1) {
+    if (!(within & 1)) continue;
+    if (k < g.boxes ? lg_box_touches(boxes[k], a, d, grow) : lg_wall_near(walls[k - g.boxes], a, b, grow))
+      m |= (ulong)1 << k;
+  }
   return m;
 }
 
-inline ulong lg_candidates(float3 a, float3 b, float rho, const lg_occlusion g, __global const lg_box* boxes) {
-  return lg_candidates_in(a, b, rho, g.boxes >= 64 ? ~(ulong)0 : (((ulong)1 << g.boxes) - 1), boxes);
+inline ulong lg_candidates(float3 a, float3 b, float rho, const lg_occlusion g, __global const lg_box* boxes,
+                           __global const lg_wall* walls) {
+  const int items = g.boxes + g.walls;
+  return lg_candidates_in(a, b, rho, items >= 64 ? ~(ulong)0 : (((ulong)1 << items) - 1), g, boxes, walls);
 }
 
 /* Whether the segment a-b is blocked: by the candidate boxes of `mask` in mask mode, else by the
@@ -144,7 +174,7 @@ inline bool lg_blocked_by(float3 a, float3 b, ulong mask, const lg_occlusion g, 
   const float3 d = b - a;
   const float len = length(d);
   for (int k = 0; mask != 0; ++k, mask >>= 1)
-    if ((mask & 1) && lg_item_blocks(k, a, d, len, boxes, walls)) return true;
+    if ((mask & 1) && lg_item_blocks(k < g.boxes ? k : -1 - (k - g.boxes), a, d, len, boxes, walls)) return true;
   return false;
 }
 
