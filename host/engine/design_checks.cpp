@@ -80,9 +80,7 @@ void add_uncovered(const Scene& scene, const FaceResult& f, FaceFigures& out) {
         for (std::size_t k = 0; k < 3; ++k) c[k] = g.origin[k] + f.centroid_uv[i][0] * g.u_axis[k] + f.centroid_uv[i][1] * g.v_axis[k];
       // 1 mm into the room: a box standing flat against the face contains that point.
       for (std::size_t k = 0; k < 3; ++k) c[k] += 1e-3 * g.normal[k];
-      bool covered = false;
-      for (const Obstacle& o : scene.obstacles) covered = covered || obstacle_signed_distance(o, c) < 0.0;
-      if (covered) continue;
+      if (inside_an_obstacle(scene, c)) continue;
       const double e = f.total_lux(i), a = f.area_of(i);
       out.sum += e * a;
       out.area += a;
@@ -110,11 +108,6 @@ DesignChecks::DesignChecks(const Scene& scene) {
     probes_.push_back(s);
     return static_cast<long>(probes_.size() - 1);
   };
-  const auto inside_box = [&](const Vec3& p) {
-    for (const Obstacle& o : scene.obstacles)
-      if (obstacle_signed_distance(o, p) < 0.0) return true;
-    return false;
-  };
   for (const CalculationArea& a : scene.areas) {
     AreaProbes ap;
     ap.grid = area_grid(scene, a);
@@ -122,7 +115,7 @@ DesignChecks::DesignChecks(const Scene& scene) {
     for (const Vec2& p : ap.grid.points) add(planar_probe({p[0], p[1], a.height}, {0, 0, 1}));
     for (const Vec2& p : ap.grid.points) {
       const Vec3 q{p[0], p[1], a.ez_height};
-      const bool hidden = inside_box(q);
+      const bool hidden = inside_an_obstacle(scene, q);
       ap.ez.push_back(hidden ? -1 : add(cylindrical_probe(q)));
       ap.eh.push_back(hidden ? -1 : add(planar_probe(q, {0, 0, 1})));
     }

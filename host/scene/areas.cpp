@@ -51,12 +51,6 @@ bool in_room(const std::vector<Vec2>& room, const Vec2& p) {
   return point_in_polygon(room, p) || distance_to_polygon_boundary(room, p) == 0.0;
 }
 
-bool in_obstacle(const Scene& scene, const Vec2& p, double z) {
-  for (const Obstacle& o : scene.obstacles)
-    if (obstacle_signed_distance(o, {p[0], p[1], z}) < 0.0) return true;
-  return false;
-}
-
 // The rule's grid over [x0, x1] x [y0, y1], keeping the centres `keep` accepts.
 template <class Keep>
 AreaGrid grid_over(double x0, double y0, double x1, double y1, double height, Keep keep) {
@@ -104,7 +98,7 @@ AreaGrid area_grid(const Scene& scene, const CalculationArea& area) {
   const Box2 b = bounds(polygon);
   const double e = area.border;
   return grid_over(b.x0 + e, b.y0 + e, b.x1 - e, b.y1 - e, area.height, [&](const Vec2& p) {
-    return signed_distance(polygon, p) <= -e && in_room(room, p) && !in_obstacle(scene, p, area.height);
+    return signed_distance(polygon, p) <= -e && in_room(room, p) && !inside_an_obstacle(scene, {p[0], p[1], area.height});
   });
 }
 
@@ -124,7 +118,7 @@ AreaGrid surrounding_grid(const Scene& scene, const CalculationArea& area) {
   }
   return grid_over(x0, y0, x1, y1, area.height, [&](const Vec2& p) {
     const double d = signed_distance(polygon, p) + area.border;
-    return d > 0.0 && d <= area.surrounding && in_room(room, p) && !in_obstacle(scene, p, area.height);
+    return d > 0.0 && d <= area.surrounding && in_room(room, p) && !inside_an_obstacle(scene, {p[0], p[1], area.height});
   });
 }
 

@@ -343,6 +343,12 @@ double obstacle_signed_distance(const Obstacle& o, const Vec3& p) {
   return outside > 0.0 ? outside : std::max({d[0], d[1], d[2]});
 }
 
+bool inside_an_obstacle(const Scene& scene, const Vec3& p) {
+  for (const Obstacle& o : scene.obstacles)
+    if (obstacle_signed_distance(o, p) < 0.0) return true;
+  return false;
+}
+
 bool point_in_polygon(const std::vector<Vec2>& poly, const Vec2& p) {
   if (distance_to_polygon_boundary(poly, p) == 0.0) return false;
   bool inside = false;

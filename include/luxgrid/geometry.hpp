@@ -41,6 +41,8 @@ double quad_penetration(const std::array<Vec2, 4>& a, const std::array<Vec2, 4>&
 /// Signed distance of a point from an obstacle's box: negative inside (the depth), positive
 /// outside (the Euclidean distance to the box).
 double obstacle_signed_distance(const Obstacle& obstacle, const Vec3& p);
+/// Whether p lies strictly inside one of the scene's obstacles (a point on a face is outside).
+bool inside_an_obstacle(const Scene& scene, const Vec3& p);
 
 /// Why an outline is not a simple polygon the contract accepts (3 to 64 vertices, no edge
 /// shorter than 0.01 m, no two edges meeting except consecutive ones at their shared vertex),
