@@ -226,6 +226,39 @@ TEST_F(EnginePath, MovingALuminaireIsCheapAndValidated) {
   EXPECT_EQ(c.face(Face::floor).direct_lux[0], b.face(Face::floor).direct_lux[0]);
 }
 
+// The incremental direct stage (engine.cpp, run_direct): a move recomputes one luminaire's
+// contribution and sums them all in scene order, so the result depends only on the poses. The
+// reference is a fresh engine built at the same poses: every texel, flux and sensor must agree
+// bit for bit, and so must the Basic Method's figures, which are a function of them.
+TEST_F(EnginePath, MovingOneOfSeveralLuminairesEqualsAFreshEngine) {
+  Scene s = cie_cube(0.5);
+  s.luminaires[0].position = {1.0, 1.0, 2.0};
+  for (const Vec3 p : {Vec3{3.0, 1.0, 2.0}, Vec3{2.0, 3.0, 2.0}}) {
+    LuminaireSpec l = s.luminaires[0];
+    l.position = p;
+    s.luminaires.push_back(l);
+  }
+  Sensor probe;
+  probe.name = "desk";
+  probe.position = {2.5, 1.5, 0.0};
+  probe.normal = {0, 0, 1};
+  s.sensors.push_back(probe);
+  Engine dragged(s);
+  const Results before = dragged.compute();
+  Scene moved = s;
+  moved.luminaires[2].position = {2.5, 2.5, 2.0};
+  dragged.set_luminaire_pose(2, moved.luminaires[2].position, moved.luminaires[2].rotation_deg);
+  const Results after = dragged.compute(), fresh = Engine(moved).compute();
+  for (std::size_t f = 0; f < k_face_count; ++f) EXPECT_EQ(after.faces[f].direct_lux, fresh.faces[f].direct_lux) << f;
+  EXPECT_EQ(after.sensors[0].direct_lux, fresh.sensors[0].direct_lux);
+  EXPECT_EQ(after.surface(Surface::walls).total_flux_lm, fresh.surface(Surface::walls).total_flux_lm);
+  EXPECT_NE(after.face(Face::floor).direct_lux, before.face(Face::floor).direct_lux);
+  // Three isotropic 10 000 lm sources in a closed cube: every lumen lands on a face (0.1 %).
+  double direct = 0;
+  for (std::size_t j = 0; j < k_surface_count; ++j) direct += after.surfaces[j].direct_flux_lm;
+  EXPECT_NEAR(direct, 30000.0, 30.0);
+}
+
 TEST_F(EnginePath, RadiosityPatchBudgetIsCheckedBeforeAllocation) {
   Scene s = cie_cube(0.5);
   s.room = {20.0, 15.0, 4.0};

@@ -100,7 +100,7 @@ TEST_F(OccludedRadiosity, TheWingsOfAnLExchangeOnlyThroughTheOpening) {
     const std::vector<SceneFace> faces = scene_faces(s);
     const auto parts = all_cell_parts(faces);
     const detail::OccludedGeometry g = detail::make_occluded_geometry(s, faces, parts);
-    const detail::AnyRadiosity rad(runtime(), s, faces, parts, g.occluders);
+    detail::AnyRadiosity rad(runtime(), s, faces, parts, g.occluders);
     int a = -1, b = -1;
     for (std::size_t f = 0; f < faces.size(); ++f) {
       if (faces[f].name == "wall_1") a = static_cast<int>(f);
@@ -171,7 +171,7 @@ TEST_F(OccludedRadiosity, ClosedFormForAnOccludedPairOfPatches) {
     const std::vector<SceneFace> faces = scene_faces(s);
     const auto parts = all_cell_parts(faces);
     const detail::OccludedGeometry g = detail::make_occluded_geometry(s, faces, parts);
-    const detail::AnyRadiosity rad(runtime(), s, faces, parts, g.occluders,
+    detail::AnyRadiosity rad(runtime(), s, faces, parts, g.occluders,
                                    /*balance_closure=*/false);
     const auto& P = rad.patches();
     int floor = -1, ceiling = -1;
@@ -196,6 +196,49 @@ TEST_F(OccludedRadiosity, ClosedFormForAnOccludedPairOfPatches) {
   // The raw exchange (before closure balancing) of the two 1 m2 patches is A F = F.
   EXPECT_NEAR(pair_exchange(false) / F, 1.0, 1e-3);
   EXPECT_EQ(pair_exchange(true), 0.0);
+}
+
+// The incremental direct stage keeps each luminaire's contribution and recomputes only the one
+// that moved. Its reference is a fresh engine built at the new poses: the direct texels depend
+// only on the current poses, so they must agree bit for bit, and the warm-started solve must
+// reach the same radiosities to its stopping residual (1e-6 relative, so 1e-5 per texel).
+TEST_F(OccludedRadiosity, MovingOneLuminaireEqualsAFreshEngineAtTheNewPoses) {
+  Scene s = uniform_scene(Room(6.0, 4.0, 3.0), 0.5);
+  s.obstacles.push_back(test::box("desk", {2.0, 1.5, 0.0}, {1.2, 0.6, 0.75}, 20.0));
+  s.luminaires[0].position = {1.5, 1.0, 2.2};
+  LuminaireSpec second = s.luminaires[0];
+  second.position = {4.5, 3.0, 2.2};
+  s.luminaires.push_back(second);
+  LuminaireSpec third = s.luminaires[0];
+  third.position = {3.0, 2.0, 2.2};
+  third.multiplier = 2.0;
+  s.luminaires.push_back(third);
+
+  Engine dragged(s);
+  const Results before = dragged.compute();
+  Scene moved = s;
+  moved.luminaires[1].position = {4.0, 2.5, 2.2};
+  dragged.set_luminaire_pose(1, moved.luminaires[1].position, moved.luminaires[1].rotation_deg);
+  const Results after = dragged.compute();
+  const Results fresh = Engine(moved).compute();
+  ASSERT_EQ(after.faces.size(), fresh.faces.size());
+  double worst = 0;
+  for (std::size_t f = 0; f < fresh.faces.size(); ++f) {
+    const FaceResult &a = after.faces[f], &b = fresh.faces[f];
+    ASSERT_EQ(a.direct_lux.size(), b.direct_lux.size());
+    for (std::size_t i = 0; i < a.direct_lux.size(); ++i) {
+      if (!b.present(i)) continue;
+      ASSERT_EQ(a.direct_lux[i], b.direct_lux[i]) << b.grid.name << " texel " << i;
+      worst = std::max(worst, std::fabs(static_cast<double>(a.indirect_lux[i]) - b.indirect_lux[i]) / std::max(1e-3, static_cast<double>(b.indirect_lux[i])));
+    }
+  }
+  EXPECT_LT(worst, 1e-5);
+  EXPECT_NE(before.face(Face::floor).direct_lux, after.face(Face::floor).direct_lux);
+  // And back: the first poses' direct light again, exactly.
+  dragged.set_luminaire_pose(1, s.luminaires[1].position, s.luminaires[1].rotation_deg);
+  const Results back = dragged.compute();
+  EXPECT_EQ(back.face(Face::floor).direct_lux, before.face(Face::floor).direct_lux);
+  EXPECT_EQ(back.face(Face::workplane).direct_lux, before.face(Face::workplane).direct_lux);
 }
 
 }  // namespace

@@ -149,6 +149,14 @@ struct Engine::Impl {
   std::map<std::string, double> reflectance_used;
   std::unique_ptr<detail::IndirectSolver> indirect;
   detail::DirectRun last_run;
+  // Incremental direct stage (docs/performance.md, "Moving one luminaire"): with more than one
+  // luminaire, each one's texels, fluxes and sensor values are kept, and an update recomputes
+  // only the luminaires whose pose or flux changed, then sums every contribution in scene
+  // order. The sum depends only on the current poses, never on the history of moves.
+  bool incremental = false;
+  std::vector<detail::LuminaireInstance> instances;
+  std::vector<detail::DirectRun> contribution;  // per luminaire
+  std::vector<char> stale;                      // per luminaire: its contribution must be recomputed
   detail::IndirectSolution last_solution;
   // The geometry the engine was built for. Later poses may move the implied luminaire plane of
   // `scene`, but not the bands and exchange the engine computed, so set_luminaires_from
@@ -219,6 +227,10 @@ struct Engine::Impl {
                                                        distributions, entries);
     }
     direct->set_sensors(probes);
+    // The kept contributions cost a float per texel and sensor per luminaire: up to 512 MiB.
+    const long double kept = static_cast<long double>(direct->texel_count() + probes.size()) *
+                             static_cast<long double>(scene.luminaires.size()) * sizeof(float);
+    incremental = scene.luminaires.size() > 1 && kept <= 512.0L * 1024.0L * 1024.0L;
     upload_luminaires();
     if (general) {
       const Reflectances& r = scene.reflectance;
@@ -268,15 +280,59 @@ struct Engine::Impl {
   }
 
   void upload_luminaires() {
-    std::vector<detail::LuminaireInstance> instances;
+    std::vector<detail::LuminaireInstance> now;
     luminaire_lumens.clear();
     for (std::size_t i = 0; i < scene.luminaires.size(); ++i) {
       const auto& l = scene.luminaires[i];
       const double scale = luminaire_candela_scale(l);
-      instances.push_back({l.position, l.rotation_deg, scale, luminaire_lid[i], luminaire_opening[i]});
+      now.push_back({l.position, l.rotation_deg, scale, luminaire_lid[i], luminaire_opening[i]});
       luminaire_lumens.push_back(scale * distribution_lumens[static_cast<std::size_t>(luminaire_lid[i])]);
     }
-    direct->set_luminaires(instances);
+    if (!incremental) {
+      direct->set_luminaires(now);
+    } else {
+      stale.resize(now.size(), 1);
+      contribution.resize(now.size());
+      for (std::size_t i = 0; i < now.size() && i < instances.size(); ++i) {
+        const detail::LuminaireInstance &a = now[i], &b = instances[i];
+        if (a.position != b.position || a.rotation_deg != b.rotation_deg || a.candela_scale != b.candela_scale) stale[i] = 1;
+      }
+    }
+    instances = std::move(now);
+  }
+
+  // The direct stage of one update into last_run: every luminaire at once, or (incremental)
+  // the stale ones one by one and then the sum of all contributions.
+  void run_direct() {
+    if (!incremental) {
+      direct->run(last_run, true);
+      return;
+    }
+    detail::DirectRun sum;
+    for (std::size_t k = 0; k < instances.size(); ++k) {
+      if (!stale[k]) continue;
+      direct->set_luminaires({instances[k]});
+      detail::DirectRun& c = contribution[k];
+      direct->run(c, true);
+      stale[k] = 0;
+      sum.upload_ms += c.upload_ms;
+      sum.kernel_ms += c.kernel_ms;
+      sum.reduction_ms += c.reduction_ms;
+      sum.sensors_ms += c.sensors_ms;
+      sum.readback_ms += c.readback_ms;
+      sum.refine_ms += c.refine_ms;
+      sum.refined_texels += c.refined_texels;
+    }
+    sum.direct_lux = contribution.front().direct_lux;
+    sum.sensor_lux = contribution.front().sensor_lux;
+    sum.channel_flux_lm = contribution.front().channel_flux_lm;
+    for (std::size_t k = 1; k < contribution.size(); ++k) {
+      const detail::DirectRun& c = contribution[k];
+      for (std::size_t i = 0; i < sum.direct_lux.size(); ++i) sum.direct_lux[i] += c.direct_lux[i];
+      for (std::size_t i = 0; i < sum.sensor_lux.size(); ++i) sum.sensor_lux[i] += c.sensor_lux[i];
+      for (std::size_t i = 0; i < sum.channel_flux_lm.size(); ++i) sum.channel_flux_lm[i] += c.channel_flux_lm[i];
+    }
+    last_run = std::move(sum);
   }
 
   Results compute() {
@@ -286,7 +342,7 @@ struct Engine::Impl {
     res.indirect_mode = indirect->mode();
     fill_header(res);
 
-    direct->run(last_run, true);
+    run_direct();
     indirect->solve(last_run, last_solution);
     const detail::IndirectSolution& sol = last_solution;
     fill_surfaces(res, sol.direct_flux_lm, sol.total_flux_lm);
@@ -315,7 +371,7 @@ struct Engine::Impl {
     Results res;
     res.indirect_mode = any_radiosity ? "radiosity" : "none";
     fill_header(res);
-    direct->run(last_run, true);
+    run_direct();
     const double mf = scene.maintenance_factor;
     detail::AnyRadiosityRun rad;
     if (any_radiosity) any_radiosity->run(last_run.direct_lux, rad);
@@ -609,6 +665,8 @@ ScalarBaseline Engine::run_scalar_baseline() {
     throw RuntimeError(impl_->scene.name + ": the scalar baseline computes the empty box only; a room with an outline or "
                                            "obstacles has none yet");
   if (impl_->last_run.direct_lux.size() != d.texel_count()) impl_->compute();
+  // The incremental stage leaves one luminaire on the device; the baseline needs them all.
+  if (impl_->incremental) d.set_luminaires(impl_->instances);
   const auto t0 = Clock::now();
   const auto scalar = detail::scalar_direct_lux(d.face_table(), d.device_luminaires(), d.atlas());
   ScalarBaseline b;

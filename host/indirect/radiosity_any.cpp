@@ -239,7 +239,7 @@ AnyRadiosity::AnyRadiosity(ClRuntime& runtime, const Scene& scene, const std::ve
   setup_ms_ = ms_since(t0);
 }
 
-void AnyRadiosity::run(const std::vector<float>& direct_lux, AnyRadiosityRun& out) const {
+void AnyRadiosity::run(const std::vector<float>& direct_lux, AnyRadiosityRun& out) {
   const auto t0 = Clock::now();
   const std::size_t n = patches_.size();
   // Patch direct irradiance: the area mean of its cells.
@@ -251,7 +251,9 @@ void AnyRadiosity::run(const std::vector<float>& direct_lux, AnyRadiosityRun& ou
     }
   for (std::size_t i = 0; i < n; ++i) E[i] /= area_[i];
 
-  std::vector<double> B;
+  // Warm start from the last update's solution: a drag changes the emission a little, so the
+  // solve begins near its answer and stops at the same residual in fewer iterations.
+  std::vector<double>& B = warm_B_;
   const ExchangeProduct product = [this](const std::vector<double>& x, std::vector<double>& y) { G_packed_.apply(x, y); };
   out.solve = solve_radiosity(product, G_, area_, rho_, E, B, RadSolver::conjugate_gradients, 1e-6, 1000);
   std::vector<double> GB;

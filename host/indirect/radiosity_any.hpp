@@ -52,7 +52,8 @@ class AnyRadiosity {
                const std::vector<Sensor>* points = nullptr);
 
   /// One update from the flat direct texel values (initial lux, face order).
-  void run(const std::vector<float>& direct_lux, AnyRadiosityRun& out) const;
+  /// The solve starts from the previous update's radiosities.
+  void run(const std::vector<float>& direct_lux, AnyRadiosityRun& out);
 
   std::size_t patch_count() const { return patches_.size(); }
   const std::vector<AnyPatch>& patches() const { return patches_; }
@@ -77,6 +78,7 @@ class AnyRadiosity {
   int nodes_u_ = 1, nodes_v_ = 1;
   std::vector<int> node_present_;
   std::size_t sensors_ = 0;
+  std::vector<double> warm_B_;              // the last update's radiosities (solve start)
   double raw_closure_defect_ = 0.0;
   double setup_ms_ = 0.0;
 
