@@ -88,101 +88,145 @@ long long requested_any_patch_count(const Scene& s, const std::vector<SceneFace>
   return n;
 }
 
-AnyRadiosity::AnyRadiosity(ClRuntime& runtime, const Scene& scene, const std::vector<SceneFace>& faces,
-                           const std::vector<std::vector<CellPart>>& parts, const Occluders& occluders,
-                           bool balance_closure, const std::vector<Sensor>* points)
-    : faces_(faces), parts_(parts) {
-  const auto t0 = Clock::now();
+AnyPatchLayout make_any_patch_layout(const Scene& scene, const std::vector<SceneFace>& faces,
+                                     const std::vector<std::vector<CellPart>>& parts, const Occluders& occluders,
+                                     const std::vector<Sensor>& points) {
+  AnyPatchLayout L;
+  L.faces = faces;
+  L.parts = parts;
   const double wp = scene.workplane_height, lp = scene.effective_luminaire_plane_height();
-  std::size_t first = 0;
-  for (std::size_t f = 0; f < faces_.size(); ++f) {
-    first_texel_.push_back(first);
-    first += faces_[f].texel_count();
+  for (const SceneFace& f : L.faces) {
+    L.first_texel.push_back(L.texel_count);
+    L.texel_count += f.texel_count();
   }
 
   // Patches: blocks of whole texels; the cells an obstacle covers are not part of them.
-  patch_of_.resize(faces_.size());
-  for (std::size_t f = 0; f < faces_.size(); ++f) {
-    const SceneFace& face = faces_[f];
-    patch_of_[f].assign(face.texel_count(), -1);
+  L.patch_of.resize(L.faces.size());
+  for (std::size_t f = 0; f < L.faces.size(); ++f) {
+    const SceneFace& face = L.faces[f];
+    L.patch_of[f].assign(face.texel_count(), -1);
     if (face.kind == FaceKind::workplane) {
-      workplane_face_ = f;
+      L.workplane_face = f;
       continue;
     }
     const int ku = block(scene.patch_size, face.du), kv = block(scene.patch_size, face.dv);
-    for (const auto& rows : row_blocks(face, kv, wp, lp)) {
+    const std::vector<std::array<int, 2>> rows = row_blocks(face, kv, wp, lp);
+    for (std::size_t r = 0; r < rows.size(); ++r) {
       for (int c = 0; c < face.nu; c += ku) {
         AnyPatch p;
         p.face = static_cast<int>(f);
         p.iu0 = c;
         p.iu1 = std::min(c + ku, face.nu);
-        p.iv0 = rows[0];
-        p.iv1 = rows[1];
+        p.iv0 = rows[r][0];
+        p.iv1 = rows[r][1];
+        p.bu = c / ku;
+        p.bv = static_cast<int>(r);
         p.rect_area = (p.iu1 - p.iu0) * face.du * (p.iv1 - p.iv0) * face.dv;
-        const int index = static_cast<int>(patches_.size());
+        const int index = static_cast<int>(L.patches.size());
         for (int iv = p.iv0; iv < p.iv1; ++iv)
           for (int iu = p.iu0; iu < p.iu1; ++iu) {
             const std::size_t i = static_cast<std::size_t>(iv) * static_cast<std::size_t>(face.nu) + static_cast<std::size_t>(iu);
-            const double a = cell_area(f, i);
+            const double a = L.cell_area(f, i);
             if (!(a > 0.0) || covered(occluders, face.point((iu + 0.5) * face.du, (iv + 0.5) * face.dv), face.normal)) continue;
             p.area += a;
-            patch_of_[f][i] = index;
+            L.patch_of[f][i] = index;
           }
         if (!(p.area > 0.0)) continue;
         p.rho = face_rho(scene, face, face.kind == FaceKind::wall ? band_of(face.origin[2] + (p.iv0 + 0.5) * face.dv, wp, lp) : 0);
         p.centre = face.point(0.5 * (p.iu0 + p.iu1) * face.du, 0.5 * (p.iv0 + p.iv1) * face.dv);
-        patches_.push_back(p);
+        L.patches.push_back(p);
       }
     }
   }
-  const std::size_t n = patches_.size();
-  std::vector<lg_any_patch> device(n);
-  for (std::size_t j = 0; j < n; ++j) {
-    const AnyPatch& p = patches_[j];
-    const SceneFace& face = faces_[static_cast<std::size_t>(p.face)];
+
+  // Gather points: the working plane's blocks (as if it were cut into patches), then the sensors.
+  const SceneFace& w = L.faces[L.workplane_face];
+  const int ku = block(scene.patch_size, w.du), kv = block(scene.patch_size, w.dv);
+  L.nodes_u = (w.nu + ku - 1) / ku;
+  L.nodes_v = (w.nv + kv - 1) / kv;
+  L.node_step_u = ku;
+  L.node_step_v = kv;
+  L.node_present.assign(static_cast<std::size_t>(L.nodes_u * L.nodes_v), -1);
+  for (int bv = 0; bv < L.nodes_v; ++bv)
+    for (int bu = 0; bu < L.nodes_u; ++bu) {
+      // The node: the centroid of the block's present cells.
+      double su = 0, sv = 0, sa = 0;
+      for (int iv = bv * kv; iv < std::min((bv + 1) * kv, w.nv); ++iv)
+        for (int iu = bu * ku; iu < std::min((bu + 1) * ku, w.nu); ++iu) {
+          const std::size_t i = static_cast<std::size_t>(iv) * static_cast<std::size_t>(w.nu) + static_cast<std::size_t>(iu);
+          const double a = L.cell_area(L.workplane_face, i);
+          if (!(a > 0.0)) continue;
+          su += a * (iu + 0.5) * w.du;
+          sv += a * (iv + 0.5) * w.dv;
+          sa += a;
+        }
+      if (!(sa > 0.0)) continue;
+      L.node_present[static_cast<std::size_t>(bv * L.nodes_u + bu)] = static_cast<int>(L.positions.size());
+      L.node_block.push_back({bu, bv});
+      L.positions.push_back(f4(w.point(su / sa, sv / sa)));
+      L.normals.push_back(f4(w.normal));
+    }
+  for (const Sensor& sensor : points) {
+    L.positions.push_back(f4(sensor.position));
+    L.normals.push_back(f4(sensor.normal, is_cylindrical(sensor) ? LG_SENSOR_CYLINDRICAL : 0));
+  }
+  L.sensors = points.size();
+  return L;
+}
+
+std::vector<lg_any_patch> AnyPatchLayout::device_patches() const {
+  std::vector<lg_any_patch> device(patches.size());
+  for (std::size_t j = 0; j < patches.size(); ++j) {
+    const AnyPatch& p = patches[j];
+    const SceneFace& face = faces[static_cast<std::size_t>(p.face)];
     const double a = (p.iu1 - p.iu0) * face.du, b = (p.iv1 - p.iv0) * face.dv;
     device[j].corner = f4(face.point(p.iu0 * face.du, p.iv0 * face.dv), p.area);
     device[j].u = f4({a * face.u_axis[0], a * face.u_axis[1], a * face.u_axis[2]});
     device[j].v = f4({b * face.v_axis[0], b * face.v_axis[1], b * face.v_axis[2]}, p.area / p.rect_area);
     device[j].normal = f4(face.normal);
   }
+  return device;
+}
 
-  // Gather nodes: the working plane's blocks (as if it were cut into patches), then the sensors.
-  std::vector<lg_float4> positions, normals;
-  {
-    const SceneFace& w = faces_[workplane_face_];
-    const int ku = block(scene.patch_size, w.du), kv = block(scene.patch_size, w.dv);
-    nodes_u_ = (w.nu + ku - 1) / ku;
-    nodes_v_ = (w.nv + kv - 1) / kv;
-    node_step_u_ = ku;
-    node_step_v_ = kv;
-    node_present_.assign(static_cast<std::size_t>(nodes_u_ * nodes_v_), -1);
-    for (int bv = 0; bv < nodes_v_; ++bv)
-      for (int bu = 0; bu < nodes_u_; ++bu) {
-        // The node: the centroid of the block's present cells.
-        double su = 0, sv = 0, sa = 0;
-        for (int iv = bv * kv; iv < std::min((bv + 1) * kv, w.nv); ++iv)
-          for (int iu = bu * ku; iu < std::min((bu + 1) * ku, w.nu); ++iu) {
-            const std::size_t i = static_cast<std::size_t>(iv) * static_cast<std::size_t>(w.nu) + static_cast<std::size_t>(iu);
-            const double a = cell_area(workplane_face_, i);
-            if (!(a > 0.0)) continue;
-            su += a * (iu + 0.5) * w.du;
-            sv += a * (iv + 0.5) * w.dv;
-            sa += a;
-          }
-        if (!(sa > 0.0)) continue;
-        node_present_[static_cast<std::size_t>(bv * nodes_u_ + bu)] = static_cast<int>(positions.size());
-        positions.push_back(f4(w.point(su / sa, sv / sa)));
-        normals.push_back(f4(w.normal));
-      }
-  }
-  const std::vector<Sensor>& sensors = points ? *points : scene.sensors;
-  for (const Sensor& sensor : sensors) {
-    positions.push_back(f4(sensor.position));
-    normals.push_back(f4(sensor.normal, is_cylindrical(sensor) ? LG_SENSOR_CYLINDRICAL : 0));
-  }
-  sensors_ = sensors.size();
-  points_ = positions.size();
+std::vector<double> AnyPatchLayout::patch_direct(const std::vector<float>& direct_lux) const {
+  std::vector<double> E(patches.size(), 0.0);
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    for (std::size_t i = 0; i < patch_of[f].size(); ++i) {
+      const int p = patch_of[f][i];
+      if (p >= 0) E[static_cast<std::size_t>(p)] += static_cast<double>(direct_lux[first_texel[f] + i]) * cell_area(f, i);
+    }
+  for (std::size_t i = 0; i < patches.size(); ++i) E[i] /= patches[i].area;
+  return E;
+}
+
+void AnyPatchLayout::scatter(const std::vector<double>& patch_lux, const std::vector<double>& point_lux,
+                             std::vector<float>& texel_lux) const {
+  texel_lux.assign(texel_count, 0.0f);
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    for (std::size_t i = 0; i < patch_of[f].size(); ++i) {
+      const int p = patch_of[f][i];
+      if (p >= 0) texel_lux[first_texel[f] + i] = static_cast<float>(patch_lux[static_cast<std::size_t>(p)]);
+    }
+  const SceneFace& w = faces[workplane_face];
+  for (int iv = 0; iv < w.nv; ++iv)
+    for (int iu = 0; iu < w.nu; ++iu) {
+      const int node = node_present[static_cast<std::size_t>((iv / node_step_v) * nodes_u + iu / node_step_u)];
+      if (node < 0) continue;
+      texel_lux[first_texel[workplane_face] + static_cast<std::size_t>(iv) * static_cast<std::size_t>(w.nu) +
+                static_cast<std::size_t>(iu)] = static_cast<float>(point_lux[static_cast<std::size_t>(node)]);
+    }
+}
+
+AnyRadiosity::AnyRadiosity(ClRuntime& runtime, const Scene& scene, const std::vector<SceneFace>& faces,
+                           const std::vector<std::vector<CellPart>>& parts, const Occluders& occluders,
+                           bool balance_closure, const std::vector<Sensor>* points)
+    : layout_(make_any_patch_layout(scene, faces, parts, occluders, points ? *points : scene.sensors)) {
+  const auto t0 = Clock::now();
+  const std::size_t n = layout_.patches.size();
+  const std::vector<lg_any_patch> device = layout_.device_patches();
+  const std::vector<lg_float4>& positions = layout_.positions;
+  const std::vector<lg_float4>& normals = layout_.normals;
+  const std::size_t points_ = positions.size();
 
   G_.assign(n * n, 0.0f);
   K_.assign(points_ * n, 0.0f);
@@ -207,8 +251,10 @@ AnyRadiosity::AnyRadiosity(ClRuntime& runtime, const Scene& scene, const std::ve
     }
     if (n > 0 && points_ > 0) {
       cl::Kernel gather(program, "lg_rad_gather_any");
-      cl::Buffer posbuf(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, positions.size() * sizeof(lg_float4), positions.data());
-      cl::Buffer nrmbuf(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, normals.size() * sizeof(lg_float4), normals.data());
+      cl::Buffer posbuf(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, positions.size() * sizeof(lg_float4),
+                        const_cast<lg_float4*>(positions.data()));
+      cl::Buffer nrmbuf(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, normals.size() * sizeof(lg_float4),
+                        const_cast<lg_float4*>(normals.data()));
       cl::Buffer kbuf(ctx, CL_MEM_WRITE_ONLY, K_.size() * sizeof(float));
       gather.setArg(0, posbuf);
       gather.setArg(1, nrmbuf);
@@ -228,8 +274,8 @@ AnyRadiosity::AnyRadiosity(ClRuntime& runtime, const Scene& scene, const std::ve
   area_.resize(n);
   rho_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    area_[i] = patches_[i].area;
-    rho_[i] = patches_[i].rho;
+    area_[i] = layout_.patches[i].area;
+    rho_[i] = layout_.patches[i].rho;
   }
   // Closure and reciprocity: the rows of an enclosure sum to the patch's area. Visibility from
   // a few points leaves rows a little off; symmetric balancing restores both, as in the box.
@@ -241,15 +287,8 @@ AnyRadiosity::AnyRadiosity(ClRuntime& runtime, const Scene& scene, const std::ve
 
 void AnyRadiosity::run(const std::vector<float>& direct_lux, AnyRadiosityRun& out) {
   const auto t0 = Clock::now();
-  const std::size_t n = patches_.size();
-  // Patch direct irradiance: the area mean of its cells.
-  std::vector<double> E(n, 0.0);
-  for (std::size_t f = 0; f < faces_.size(); ++f)
-    for (std::size_t i = 0; i < patch_of_[f].size(); ++i) {
-      const int p = patch_of_[f][i];
-      if (p >= 0) E[static_cast<std::size_t>(p)] += static_cast<double>(direct_lux[first_texel_[f] + i]) * cell_area(f, i);
-    }
-  for (std::size_t i = 0; i < n; ++i) E[i] /= area_[i];
+  const std::size_t n = layout_.patches.size();
+  const std::vector<double> E = layout_.patch_direct(direct_lux);
 
   // Warm start from the last update's solution: a drag changes the emission a little, so the
   // solve begins near its answer and stops at the same residual in fewer iterations.
@@ -261,25 +300,15 @@ void AnyRadiosity::run(const std::vector<float>& direct_lux, AnyRadiosityRun& ou
 
   // Texels: the irradiance of their patch (H = (G B) / A: the patch's exact share of the
   // exchanged flux); the working plane and sensors from their gather rows.
-  out.indirect_lux.assign(first_texel_.back() + faces_.back().texel_count(), 0.0f);
-  for (std::size_t f = 0; f < faces_.size(); ++f)
-    for (std::size_t i = 0; i < patch_of_[f].size(); ++i) {
-      const int p = patch_of_[f][i];
-      if (p >= 0) out.indirect_lux[first_texel_[f] + i] = static_cast<float>(GB[static_cast<std::size_t>(p)] / area_[static_cast<std::size_t>(p)]);
-    }
+  std::vector<double> patch_H(n);
+  for (std::size_t i = 0; i < n; ++i) patch_H[i] = GB[i] / area_[i];
+  const std::size_t points = layout_.positions.size();
   std::vector<double> H;
-  if (points_ > 0 && n > 0) column_matvec(K_, points_, B, H);
-  H.resize(points_, 0.0);
-  const SceneFace& w = faces_[workplane_face_];
-  for (int iv = 0; iv < w.nv; ++iv)
-    for (int iu = 0; iu < w.nu; ++iu) {
-      const int node = node_present_[static_cast<std::size_t>((iv / static_cast<int>(node_step_v_)) * nodes_u_ +
-                                                              iu / static_cast<int>(node_step_u_))];
-      if (node < 0) continue;
-      out.indirect_lux[first_texel_[workplane_face_] + static_cast<std::size_t>(iv) * static_cast<std::size_t>(w.nu) +
-                       static_cast<std::size_t>(iu)] = static_cast<float>(H[static_cast<std::size_t>(node)]);
-    }
-  out.sensor_indirect_lux.assign(H.end() - static_cast<std::ptrdiff_t>(sensors_), H.end());
+  if (points > 0 && n > 0) column_matvec(K_, points, B, H);
+  H.resize(points, 0.0);
+  layout_.scatter(patch_H, H, out.indirect_lux);
+  out.sensor_indirect_lux.assign(H.end() - static_cast<std::ptrdiff_t>(layout_.sensors), H.end());
+  out.links = 0;
   out.gather_ms = ms_since(t0) - out.solve.milliseconds;
 }
 

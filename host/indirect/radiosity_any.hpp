@@ -11,10 +11,12 @@
 #include <luxgrid/results.hpp>
 #include <luxgrid/scene.hpp>
 
+#include <array>
 #include <string>
 #include <vector>
 
 #include "host/cl/cl_runtime.hpp"
+#include "host/cl/device_types.hpp"
 #include "host/indirect/linear_solve.hpp"
 #include "host/scene/occluders.hpp"
 
@@ -24,6 +26,7 @@ namespace luxgrid::detail {
 struct AnyPatch {
   int face = 0;                  ///< index into the scene's faces
   int iu0 = 0, iu1 = 0, iv0 = 0, iv1 = 0;  ///< texel range [iu0, iu1) x [iv0, iv1)
+  int bu = 0, bv = 0;            ///< the block's column and row-block index on its face
   double area = 0.0;             ///< of the present cells
   double rect_area = 0.0;        ///< of the block's rectangle
   double rho = 0.0;
@@ -33,11 +36,50 @@ struct AnyPatch {
 /// Patches the scene's faces cut into, counted without building them (for the budget).
 long long requested_any_patch_count(const Scene& scene, const std::vector<SceneFace>& faces);
 
+/// The patches of a room of any shape and the points gathered after them: the working plane's
+/// nodes (its blocks, as if it were cut into patches, each at the centroid of its present
+/// cells) and then the sensors. One definition for the dense exchange (AnyRadiosity) and the
+/// hierarchical one (HierarchicalRadiosity, host/indirect/hierarchical.hpp).
+struct AnyPatchLayout {
+  std::vector<SceneFace> faces;
+  std::vector<std::vector<CellPart>> parts;  ///< per face (empty: every cell whole)
+  std::vector<std::size_t> first_texel;      ///< per face, in the flat texel list
+  std::size_t texel_count = 0;
+  std::vector<std::vector<int>> patch_of;    ///< per face, per texel: its patch (-1: absent or none)
+  std::vector<AnyPatch> patches;
+  std::size_t workplane_face = 0;
+  int nodes_u = 1, nodes_v = 1;              ///< the working plane's blocks
+  int node_step_u = 1, node_step_v = 1;      ///< texels per block
+  std::vector<int> node_present;             ///< per block: its point (-1: no present cell)
+  std::vector<std::array<int, 2>> node_block;  ///< per working-plane point: its block (bu, bv)
+  std::vector<lg_float4> positions, normals; ///< the points: working-plane nodes, then the sensors
+  std::size_t sensors = 0;
+
+  double cell_area(std::size_t f, std::size_t i) const {
+    return parts[f].empty() ? faces[f].du * faces[f].dv : parts[f][i].area_m2;
+  }
+  std::size_t workplane_points() const { return positions.size() - sensors; }
+  /// The patches as the device kernels read them.
+  std::vector<lg_any_patch> device_patches() const;
+  /// Each patch's direct irradiance: the area mean of its cells.
+  std::vector<double> patch_direct(const std::vector<float>& direct_lux) const;
+  /// The flat texel indirect values: each texel its patch's irradiance, each working-plane
+  /// texel its block's point (`point_lux`: the points' values, working plane first).
+  void scatter(const std::vector<double>& patch_lux, const std::vector<double>& point_lux,
+               std::vector<float>& texel_lux) const;
+};
+
+/// Builds the layout. `points`: the points gathered after the working plane.
+AnyPatchLayout make_any_patch_layout(const Scene& scene, const std::vector<SceneFace>& faces,
+                                     const std::vector<std::vector<CellPart>>& parts, const Occluders& occluders,
+                                     const std::vector<Sensor>& points);
+
 struct AnyRadiosityRun {
   std::vector<float> indirect_lux;          ///< flat, face order (as the direct texels)
   std::vector<double> sensor_indirect_lux;
   SolveStats solve;
   double gather_ms = 0.0;
+  std::size_t links = 0;                    ///< hierarchical exchange: its links (0: dense)
 };
 
 class AnyRadiosity {
@@ -55,36 +97,21 @@ class AnyRadiosity {
   /// The solve starts from the previous update's radiosities.
   void run(const std::vector<float>& direct_lux, AnyRadiosityRun& out);
 
-  std::size_t patch_count() const { return patches_.size(); }
-  const std::vector<AnyPatch>& patches() const { return patches_; }
+  std::size_t patch_count() const { return layout_.patches.size(); }
+  const std::vector<AnyPatch>& patches() const { return layout_.patches; }
   const std::vector<float>& exchange() const { return G_; }
   double raw_closure_defect() const { return raw_closure_defect_; }
   double setup_ms() const { return setup_ms_; }
 
  private:
-  std::vector<SceneFace> faces_;
-  std::vector<std::vector<CellPart>> parts_;
-  std::vector<std::size_t> first_texel_;     // per face, in the flat texel list
-  std::vector<std::vector<int>> patch_of_;   // per face, per texel: its patch (-1: absent or none)
-  std::vector<AnyPatch> patches_;
+  AnyPatchLayout layout_;
   std::vector<double> area_, rho_;
   std::vector<float> G_;
   PackedSymmetric G_packed_;
   std::vector<float> K_;                     // gather: working-plane nodes then sensors (column-major)
-  std::size_t points_ = 0;
-  std::vector<Vec2> wp_nodes_uv_;            // the working plane's gather nodes, in its (u, v)
-  std::size_t workplane_face_ = 0;
-  double node_step_u_ = 1.0, node_step_v_ = 1.0;
-  int nodes_u_ = 1, nodes_v_ = 1;
-  std::vector<int> node_present_;
-  std::size_t sensors_ = 0;
   std::vector<double> warm_B_;              // the last update's radiosities (solve start)
   double raw_closure_defect_ = 0.0;
   double setup_ms_ = 0.0;
-
-  double cell_area(std::size_t f, std::size_t i) const {
-    return parts_[f].empty() ? faces_[f].du * faces_[f].dv : parts_[f][i].area_m2;
-  }
 };
 
 }  // namespace luxgrid::detail

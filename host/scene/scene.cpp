@@ -44,6 +44,10 @@ constexpr std::size_t k_max_sensors = 100000;
 constexpr std::uintmax_t k_max_scene_file_bytes = 64u << 20;
 constexpr double k_min_patch_size_m = 0.01;
 constexpr double k_max_patch_size_m = 2.0;
+// A tolerance below 0.1 % asks the hierarchy for more than its float links hold; above 20 % it
+// no longer bounds anything a designer would use.
+constexpr double k_min_radiosity_tolerance = 0.001;
+constexpr double k_max_radiosity_tolerance = 0.2;
 constexpr const char* k_basic_needs_a_box =
     "\"basic\": the CIE Basic Method assumes an empty rectangular room; a room with an outline or obstacles "
     "is computed in \"radiosity\" mode (its default)";
@@ -434,6 +438,10 @@ void check_rules(const Scene& s, const std::string& where, bool photometry_loade
   check_finite(where, "/patch_size", s.patch_size);
   if (!(s.patch_size >= k_min_patch_size_m && s.patch_size <= k_max_patch_size_m))
     fail(where, "/patch_size", "must be in [0.01, 2] m (got " + number(s.patch_size) + ")");
+  check_finite(where, "/radiosity_tolerance", s.radiosity_tolerance);
+  if (!(s.radiosity_tolerance >= k_min_radiosity_tolerance && s.radiosity_tolerance <= k_max_radiosity_tolerance))
+    fail(where, "/radiosity_tolerance", "must be in [0.001, 0.2] (a relative error in illuminance; got " +
+                                            number(s.radiosity_tolerance) + ")");
 
   if (s.luminaires.empty()) fail(where, "/luminaires", "must hold at least one luminaire");
   if (s.luminaires.size() > k_max_luminaires)
@@ -788,7 +796,7 @@ Scene read_scene_json(const json& doc, const std::string& where) {
   }
   in.object(doc, "",
             {"format", "name", "room", "workplane_height", "luminaire_plane_height", "reflectance",
-             "maintenance_factor", "texel_size", "indirect", "patch_size", "luminaires", "sensors", "obstacles",
+             "maintenance_factor", "texel_size", "indirect", "patch_size", "radiosity_tolerance", "luminaires", "sensors", "obstacles",
              "areas", "observers", "walls_ceiling_check"});
 
   const auto name = doc.find("name");
@@ -828,6 +836,7 @@ Scene read_scene_json(const json& doc, const std::string& where) {
     else fail(where, "/indirect", "must be \"basic\" or \"radiosity\" (got \"" + mode + "\")");
   }
   in.number_if(doc, "", "patch_size", s.patch_size);
+  in.number_if(doc, "", "radiosity_tolerance", s.radiosity_tolerance);
 
   const json& lums = in.array(in.required(doc, "", "luminaires"), "/luminaires", k_max_luminaires, "luminaires");
   if (lums.empty()) fail(where, "/luminaires", "must hold at least one luminaire");
@@ -1030,6 +1039,7 @@ std::string scene_to_json(const Scene& s) {
   j["texel_size"] = s.texel_size;
   j["indirect"] = std::string(indirect_mode_name(s.indirect));
   j["patch_size"] = s.patch_size;
+  j["radiosity_tolerance"] = s.radiosity_tolerance;
   ordered& lums = j["luminaires"] = ordered::array();
   for (const LuminaireSpec& l : s.luminaires) {
     ordered o = ordered::object();

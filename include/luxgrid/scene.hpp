@@ -163,6 +163,9 @@ struct Scene {
   double texel_size = 0.05;
   IndirectMode indirect = IndirectMode::basic;
   double patch_size = 0.25;
+  /// Radiosity mode: the relative error in illuminance the hierarchical exchange may trade for
+  /// speed (docs/method.md, "Hierarchical exchange"); patch_size stays the finest patch.
+  double radiosity_tolerance = 0.01;
   std::vector<LuminaireSpec> luminaires;
   std::vector<Sensor> sensors;
   std::vector<Obstacle> obstacles;
