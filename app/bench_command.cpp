@@ -37,6 +37,7 @@ void register_bench_command(CLI::App& app, BenchOptions& opt) {
   b->add_option("--device", opt.device, "OpenCL device: index, cpu, gpu or part of the name");
   auto* indirect =
       b->add_option("--indirect", opt.indirect, "Override the scene's indirect mode")->check(CLI::IsMember({"basic", "radiosity"}));
+  add_exchange_option(b, opt.exchange);
   b->add_flag("--direct-only", opt.direct_only, "Direct light only (no interreflections)")->excludes(indirect);
   b->add_option("--baseline", opt.baseline, "Also time the single-threaded scalar C++ loop")->check(CLI::IsMember({"scalar"}));
 }
@@ -46,6 +47,7 @@ int run_bench_command(const BenchOptions& opt) {
   options.device = opt.device;
   if (opt.indirect == "basic") options.indirect = IndirectMode::basic;
   if (opt.indirect == "radiosity") options.indirect = IndirectMode::radiosity;
+  options.exchange = exchange_from(opt.exchange);
   options.direct_only = opt.direct_only;
   const auto t_engine = std::chrono::steady_clock::now();
   Engine engine(load_scene(opt.scene), options);
@@ -55,8 +57,9 @@ int run_bench_command(const BenchOptions& opt) {
   const Vec3 r0 = scene.luminaires.front().rotation_deg;
 
   std::map<std::string, std::vector<double>> stages;
-  std::vector<double> totals, refine_ms;
+  std::vector<double> totals, refine_ms, iterations;
   std::size_t refined_texels = 0;
+  SolverReport solver;
   for (int i = 0; i < opt.warmup + opt.repeat; ++i) {
     Vec3 p = p0;
     p[0] += (i % 2) ? 0.001 : 0.0;
@@ -75,6 +78,8 @@ int run_bench_command(const BenchOptions& opt) {
     stages["sensors"].push_back(t.sensors_ms);
     stages["readback"].push_back(t.readback_ms);
     stages["solve"].push_back(t.solve_ms);
+    iterations.push_back(r.solver.iterations);
+    solver = r.solver;
     stages["indirect"].push_back(t.indirect_ms);
     const double device = t.upload_ms + t.direct_kernel_ms + t.reduction_ms + t.sensors_ms + t.readback_ms;
     stages["host_other"].push_back(std::max(0.0, total - device - t.solve_ms - t.indirect_ms));
@@ -117,6 +122,13 @@ int run_bench_command(const BenchOptions& opt) {
     o["direct_refine_ms"] = median(refine_ms);
     o["refined_texels"] = refined_texels;
     o["setup_ms"] = setup_ms;
+    if (!solver.exchange.empty()) {
+      o["radiosity"] = {{"exchange", solver.exchange},
+                        {"patches", solver.patches},
+                        {"links", solver.links},
+                        {"tolerance", solver.radiosity_tolerance},
+                        {"iterations_median", median(iterations)}};
+    }
     o["kernel_build_ms"] = build.milliseconds;
     o["kernel_from_cache"] = build.from_cache;
     if (have_scalar) {
@@ -140,6 +152,9 @@ int run_bench_command(const BenchOptions& opt) {
   std::printf("  direct kernel: %.1f M luminaire-texel evaluations per second\n", evals_per_s * 1e-6);
   std::printf("  of which %.3f ms (median) recompute %zu texels with sub-cells (near a source or a curved table)\n",
               median(refine_ms), refined_texels);
+  if (!solver.exchange.empty())
+    std::printf("  radiosity: %s exchange, %zu patches, %zu links, %.0f solver iterations (median)\n", solver.exchange.c_str(),
+                solver.patches, solver.links, median(iterations));
   std::printf("  engine setup %.0f ms (kernels %s in %.0f ms)\n", setup_ms, build.from_cache ? "from cache" : "compiled",
               build.milliseconds);
   if (have_scalar) {

@@ -1,9 +1,22 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include <luxgrid/engine.hpp>
+
 #include <string>
 
 namespace luxgrid::cli {
+
+/// `--exchange auto|dense|hierarchical` (compute and bench): one option, one parse.
+inline void add_exchange_option(CLI::App* command, std::string& value) {
+  command->add_option("--exchange", value, "Radiosity exchange: auto (dense up to 8192 patches), dense or hierarchical")
+      ->check(CLI::IsMember({"auto", "dense", "hierarchical"}));
+}
+inline RadiosityExchange exchange_from(const std::string& value) {
+  if (value == "dense") return RadiosityExchange::dense;
+  if (value == "hierarchical") return RadiosityExchange::hierarchical;
+  return RadiosityExchange::automatic;
+}
 
 /// `luxgrid bench`'s options, filled by CLI11.
 struct BenchOptions {
@@ -13,6 +26,7 @@ struct BenchOptions {
   bool json = false;
   std::string device;
   std::string indirect;
+  std::string exchange;
   bool direct_only = false;
   std::string baseline;
 };

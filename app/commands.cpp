@@ -30,6 +30,7 @@ EngineOptions engine_options(const ComputeOptions& opt) {
   o.direct_only = opt.direct_only;
   if (opt.indirect == "basic") o.indirect = IndirectMode::basic;
   if (opt.indirect == "radiosity") o.indirect = IndirectMode::radiosity;
+  o.exchange = exchange_from(opt.exchange);
   return o;
 }
 
@@ -231,6 +232,7 @@ void register_commands(CommandLine& cl) {
   compute->add_option("--device", c.device, "OpenCL device: index, cpu, gpu or part of the name (default $LUXGRID_DEVICE, else first GPU)");
   compute->add_flag("--direct-only", c.direct_only, "Direct illuminance only (every indirect figure 0)");
   compute->add_option("--indirect", c.indirect, "Override the scene's indirect mode")->check(CLI::IsMember({"basic", "radiosity"}));
+  add_exchange_option(compute, c.exchange);
   compute->add_flag("-q,--quiet", c.quiet, "No progress indication on stderr");
   compute->add_flag("--check", c.check, "Exit with status 3 when an item of the compliance table fails (EN 12464-1 checks)");
 

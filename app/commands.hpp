@@ -23,6 +23,7 @@ struct ComputeOptions {
   std::string device;
   bool direct_only = false;
   std::string indirect;
+  std::string exchange;
   bool quiet = false;
   bool check = false;  ///< exit 3 when a compliance item fails
 };

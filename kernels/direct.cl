@@ -1480,11 +1480,13 @@ __kernel void lg_direct_refine(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE 
    * pass; beyond that they are computed again. */
   float cached_value[LG_REFINE_CACHE], cached_screen[LG_REFINE_CACHE];
   const float reach = 0.5f * (F.du + F.dv);
+  const float3 eu = F.du * u, ev = F.dv * v;
   float root_sum = 0.0f;
   for (int b = 0; b < luminaire_count; b += lums[b].block) {
     if (!lg_in_band(&lums[b], centre)) continue;
     for (int k = b; k < b + lums[b].block; ++k) {
-      if (lg_faces_away(&lums[k], centre, reach)) continue;
+      if (lg_faces_away(&lums[k], centre, reach) || lg_outside_lit_range(&lums[k], lids[lums[k].lid], corner, eu, ev))
+        continue;
       float screen;
       float4 split;
       bool modelled;
@@ -1498,7 +1500,8 @@ __kernel void lg_direct_refine(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE 
   for (int b = 0; b < luminaire_count; b += lums[b].block) {
     if (!lg_in_band(&lums[b], centre)) continue;
     for (int k = b; k < b + lums[b].block; ++k) {
-      if (lg_faces_away(&lums[k], centre, reach)) continue;
+      if (lg_faces_away(&lums[k], centre, reach) || lg_outside_lit_range(&lums[k], lids[lums[k].lid], corner, eu, ev))
+        continue;
       const lg_lid L = lids[lums[k].lid];
       const float w = lums[k].position.w;
       float far_value, screen;

@@ -199,6 +199,35 @@ LG_INLINE bool lg_in_band(LG_LUM_SPACE const lg_luminaire* lum, float3 p) {
   return e >= lum->extent.w && e < lum->facing.w;
 }
 
+/* Whether the whole cell (corner c, edges eu and ev) lies outside the entry's measured gamma
+ * range, where its table gives 0 (a downlight's ceiling; contract: no light past the last
+ * measured angle). Two tests, each exact: the cone of half-angle asin(r / |d|) around the
+ * centre's direction (r the half diagonal) misses the lit range; or, where the unlit side is a
+ * convex cone (gamma > g_lit_hi >= 90, or gamma < g_lit_lo <= 90), all four corners lie in it,
+ * and so does their hull. 0.01 degree to spare for float rounding. */
+LG_INLINE bool lg_outside_lit_range(LG_LUM_SPACE const lg_luminaire* lum, const lg_lid L, float3 c, float3 eu, float3 ev) {
+  const float3 centre = c + 0.5f * (eu + ev);
+  const float r = 0.5f * length(eu + ev) > 0.5f * length(eu - ev) ? 0.5f * length(eu + ev) : 0.5f * length(eu - ev);
+  const float3 d = lg_to_local(lum, centre);
+  const float dist = length(d);
+  float az, gamma;
+  if (dist > r) {
+    lg_photometric_angles(d, &az, &gamma);
+    const float spread = asin(r / dist) * LG_RAD_TO_DEG + 0.01f;
+    if (gamma - spread > L.g_lit_hi || gamma + spread < L.g_lit_lo) return true;
+  }
+  const bool above = L.g_lit_hi >= 90.0f && L.g_lit_hi < 180.0f, below = L.g_lit_lo <= 90.0f && L.g_lit_lo > 0.0f;
+  if (!above && !below) return false;
+  bool all_above = above, all_below = below;
+  const float3 corners[4] = {c, c + eu, c + ev, c + eu + ev};
+  for (int k = 0; k < 4; ++k) {
+    lg_photometric_angles(lg_to_local(lum, corners[k]), &az, &gamma);
+    all_above = all_above && gamma > L.g_lit_hi + 0.01f;
+    all_below = all_below && gamma < L.g_lit_lo - 0.01f;
+  }
+  return all_above || all_below;
+}
+
 /* Whether a part that emits only to its own side sends nothing to any point within `reach`
  * of p (its table is 0 behind its plane). */
 LG_INLINE bool lg_faces_away(LG_LUM_SPACE const lg_luminaire* lum, float3 p, float reach) {

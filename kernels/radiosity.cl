@@ -277,15 +277,21 @@ __kernel void lg_rad_gather_operator(__global const lg_rad_point* points, const 
   const lg_occlusion occ, __global const lg_box *boxes, __global const lg_wall *walls, __global const int *cell_start, \
       __global const int *cell_items
 
+/* F from the point p (normal n) to the rectangle of q, unoccluded (Lambert's formula, clipped to
+ * the half-space in front of p); 0 for a point in the patch's own plane (the working plane level
+ * with a desk top sees none of it: Lambert's formula would count the whole hemisphere for a
+ * point inside the rectangle). */
+inline float lg_any_lambert(float3 p, float3 n, const lg_any_patch q) {
+  const float3 c0 = q.corner.xyz - p;
+  if (fabs(dot(q.normal.xyz, c0)) < 1e-5f) return 0.0f;
+  const float3 c[4] = {c0, c0 + q.u.xyz, c0 + q.u.xyz + q.v.xyz, c0 + q.v.xyz};
+  return lg_rad_point_to_corners(n, c);
+}
+
 /* F from the point p (normal n) to patch q, times the part of q's rectangle on its face, and
  * 0 when q's centre is hidden from p. */
 inline float lg_any_point_to_patch(float3 p, float3 n, const lg_any_patch q, LG_ANY_OCC_PARAMS) {
-  const float3 c0 = q.corner.xyz - p;
-  /* A point in the patch's own plane (the working plane level with a desk top) sees none of it:
-   * Lambert's formula would count the whole hemisphere for a point inside the rectangle. */
-  if (fabs(dot(q.normal.xyz, c0)) < 1e-5f) return 0.0f;
-  const float3 c[4] = {c0, c0 + q.u.xyz, c0 + q.u.xyz + q.v.xyz, c0 + q.v.xyz};
-  float f = lg_rad_point_to_corners(n, c);
+  const float f = lg_any_lambert(p, n, q);
   if (f <= 0.0f) return 0.0f;
   const float3 centre = q.corner.xyz + 0.5f * (q.u.xyz + q.v.xyz);
   if (lg_segment_blocked(p, centre, occ, boxes, walls, cell_start, cell_items)) return 0.0f;
@@ -328,7 +334,7 @@ __kernel void lg_rad_exchange_any(__global const lg_any_patch* P, const int n, L
  * cylinder at p per unit exitance of q, (1 / pi) int sin(theta) / pi cos(theta_q) / r^2 dA
  * (theta from the vertical), by a Gauss-Legendre rule over the rectangle that is finer the
  * nearer the patch (2 x 2 beyond 3 sizes, up to 8 x 8); the same visibility and share. */
-inline float lg_any_point_to_patch_cylinder(float3 p, const lg_any_patch q, LG_ANY_OCC_PARAMS) {
+inline float lg_any_cylinder(float3 p, const lg_any_patch q) {
   const float3 c0 = q.corner.xyz - p;
   if (fabs(dot(q.normal.xyz, c0)) < 1e-5f) return 0.0f;
   const float3 centre = q.corner.xyz + 0.5f * (q.u.xyz + q.v.xyz);
@@ -350,9 +356,15 @@ inline float lg_any_point_to_patch_cylinder(float3 p, const lg_any_patch q, LG_A
       const float dz = x.z * inv_r;
       sum += sqrt(fmax(0.0f, 1.0f - dz * dz)) * cos_q / r2;
     }
-  if (sum <= 0.0f) return 0.0f;
+  return sum <= 0.0f ? 0.0f : sum * area / (float)(m * m) * M_1_PI_F * M_1_PI_F;
+}
+
+inline float lg_any_point_to_patch_cylinder(float3 p, const lg_any_patch q, LG_ANY_OCC_PARAMS) {
+  const float f = lg_any_cylinder(p, q);
+  if (f <= 0.0f) return 0.0f;
+  const float3 centre = q.corner.xyz + 0.5f * (q.u.xyz + q.v.xyz);
   if (lg_segment_blocked(p, centre, occ, boxes, walls, cell_start, cell_items)) return 0.0f;
-  return sum * area / (float)(m * m) * M_1_PI_F * M_1_PI_F * q.v.w;
+  return f * q.v.w;
 }
 
 /* K (column-major, m points x n patches): F from each point to each patch, with visibility;
@@ -365,5 +377,53 @@ __kernel void lg_rad_gather_any(__global const float4* position, __global const 
       normal[p].w == (float)LG_SENSOR_CYLINDRICAL
           ? lg_any_point_to_patch_cylinder(position[p].xyz, P[j], occ, boxes, walls, cell_start, cell_items)
           : lg_any_point_to_patch(position[p].xyz, normal[p].xyz, P[j], occ, boxes, walls, cell_start, cell_items);
+}
+
+/* The hierarchical exchange (host/indirect/hierarchical.cpp, docs/method.md): for each link
+ * (receiver r, source s) of two nodes, the mean over r of F from r's points to s's rectangle,
+ * times s's share of its rectangle and the visible fraction. A node with zero edges is a point
+ * (a working-plane node or a sensor; normal.w LG_SENSOR_CYLINDRICAL: a cylinder). r's points
+ * are Gauss-Legendre 2 x 2, or 4 x 4 within 1.5 sizes; each tests the segment to its own
+ * point of a 2 x 2 grid on s (a point receiver tests all four), so a large source partly
+ * hidden gets its visible fraction, not its centre's all-or-nothing. */
+inline float lg_hr_visible(float3 x, const lg_any_patch s, int first, int count, LG_ANY_OCC_PARAMS) {
+  if (occ.boxes + occ.walls == 0) return 1.0f;
+  const float g[2] = {0.25f, 0.75f};
+  int seen = 0;
+  for (int k = first; k < first + count; ++k) {
+    const float3 y = s.corner.xyz + g[k & 1] * s.u.xyz + g[(k >> 1) & 1] * s.v.xyz;
+    if (!lg_segment_blocked(x, y, occ, boxes, walls, cell_start, cell_items)) ++seen;
+  }
+  return (float)seen / (float)count;
+}
+
+__kernel void lg_hr_links(__global const lg_any_patch* N, __global const int2* link, const int count, LG_ANY_OCC_PARAMS,
+                          __global float* F) {
+  const int k = (int)get_global_id(0);
+  if (k >= count) return;
+  const lg_any_patch r = N[link[k].x], s = N[link[k].y];
+  const float3 n = r.normal.xyz;
+  float value = 0.0f;
+  if (dot(r.u.xyz, r.u.xyz) == 0.0f) {
+    const float f = r.normal.w == (float)LG_SENSOR_CYLINDRICAL ? lg_any_cylinder(r.corner.xyz, s) : lg_any_lambert(r.corner.xyz, n, s);
+    if (f > 0.0f) value = f * lg_hr_visible(r.corner.xyz, s, 0, 4, occ, boxes, walls, cell_start, cell_items);
+  } else {
+    const float3 cr = r.corner.xyz + 0.5f * (r.u.xyz + r.v.xyz), cs = s.corner.xyz + 0.5f * (s.u.xyz + s.v.xyz);
+    const float size = fmax(fmax(length(r.u.xyz), length(r.v.xyz)), fmax(length(s.u.xyz), length(s.v.xyz)));
+    const bool near = dot(cs - cr, cs - cr) < 2.25f * size * size;
+    const float x2[2] = {0.2113248654f, 0.7886751346f};
+    const float w2[2] = {0.5f, 0.5f};
+    const float x4[4] = {0.0694318442f, 0.3300094782f, 0.6699905218f, 0.9305681558f};
+    const float w4[4] = {0.1739274226f, 0.3260725774f, 0.3260725774f, 0.1739274226f};
+    const int m = near ? 4 : 2;
+    for (int a = 0; a < m; ++a)
+      for (int b = 0; b < m; ++b) {
+        const float3 x = r.corner.xyz + (near ? x4[a] : x2[a]) * r.u.xyz + (near ? x4[b] : x2[b]) * r.v.xyz;
+        const float f = lg_any_lambert(x, n, s);
+        if (f <= 0.0f) continue;
+        value += (near ? w4[a] * w4[b] : w2[a] * w2[b]) * f * lg_hr_visible(x, s, a * m + b, 1, occ, boxes, walls, cell_start, cell_items);
+      }
+  }
+  F[k] = value * s.v.w;
 }
 #endif

@@ -264,10 +264,12 @@ TEST_F(EnginePath, RadiosityPatchBudgetIsCheckedBeforeAllocation) {
   s.room = {20.0, 15.0, 4.0};
   s.luminaires[0].position = {10.0, 7.0, 2.0};
   s.indirect = IndirectMode::radiosity;
-  s.patch_size = 0.01;  // 6.4 million patches: the matrices alone would need 3e14 bytes
+  s.patch_size = 0.01;  // 6.4 million patches: the dense matrices alone would need 3e14 bytes
+  EngineOptions dense;
+  dense.exchange = RadiosityExchange::dense;
   try {
-    Engine engine(s);
-    FAIL() << "an absurd patch count must be refused";
+    Engine engine(s, dense);
+    FAIL() << "an absurd patch count must be refused by the dense exchange";
   } catch (const InputError& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("cie171-5.8: /patch_size: 0.01 m gives "), std::string::npos) << msg;
@@ -283,6 +285,32 @@ TEST_F(EnginePath, RadiosityPatchBudgetIsCheckedBeforeAllocation) {
     };
     EXPECT_LE(count(suggested), 8192.0);
     EXPECT_GT(count(suggested * 0.99), 8192.0);
+  }
+}
+
+// The hierarchical exchange (automatic above 8192 patches) has its own budget, checked before
+// anything is allocated: a 60 x 40 m floor at 5 cm patches is 2.16 million patches (floor and
+// ceiling 1200 x 800 each, walls 200 m x 60 rows), over its 2 million. The suggestion must fit.
+TEST(EngineValidation, HierarchicalPatchBudgetIsCheckedBeforeAllocation) {
+  Scene s = cie_cube(0.5);
+  s.room = {60.0, 40.0, 3.0};
+  s.luminaires[0].position = {30.0, 20.0, 2.0};
+  s.indirect = IndirectMode::radiosity;
+  s.texel_size = 0.05;
+  s.patch_size = 0.05;
+  EngineOptions options;
+  options.device = "no-such-device-anywhere";  // refused before the device is looked up
+  try {
+    Engine engine(s, options);
+    FAIL() << "2.16 million patches must be refused";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("cie171-5.8: /patch_size: 0.05 m gives 2160000 patches"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("hierarchical exchange handles at most 2000000"), std::string::npos) << msg;
+    const std::size_t at = msg.find("use patch_size >= ");
+    ASSERT_NE(at, std::string::npos) << msg;
+    // Whole texels: 0.1 m patches (2 texels) give 540 000 patches, within the budget.
+    EXPECT_LE(std::stod(msg.substr(at + 18)), 0.1);
   }
 }
 
@@ -306,6 +334,7 @@ TEST(EngineValidation, BadSceneFailsBeforeTheDeviceIsOpened) {
   s.luminaires[0].position = {10.0, 7.0, 2.0};
   s.indirect = IndirectMode::radiosity;
   s.patch_size = 0.01;
+  options.exchange = RadiosityExchange::dense;
   try {
     Engine engine(s, options);
     FAIL() << "the patch budget must be checked before the device";

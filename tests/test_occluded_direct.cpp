@@ -263,8 +263,10 @@ TEST_F(OccludedDirect, RadiosityIsTheDefaultAndItsPatchBudgetCountsEveryFace) {
   EXPECT_EQ(Engine(s).indirect_mode(), "radiosity");
   s.texel_size = 0.05;  // patches are whole texels: at 5 cm the 44 m2 of floor alone are 17 600 patches
   s.patch_size = 0.05;
+  EngineOptions dense;
+  dense.exchange = RadiosityExchange::dense;  // automatic would take the hierarchical exchange
   try {
-    Engine e(s);
+    Engine e(s, dense);
     FAIL() << "the patch budget was not checked";
   } catch (const Error& e) {
     EXPECT_EQ(e.exit_code(), 2);

@@ -270,7 +270,7 @@ TEST_F(SceneTest, ScenetoJsonRoundTrips) {
   for (auto it = ordered.begin(); it != ordered.end(); ++it) order.push_back(it.key());
   EXPECT_EQ(order, (std::vector<std::string>{"format", "name", "room", "workplane_height", "luminaire_plane_height",
                                              "reflectance", "maintenance_factor", "texel_size", "indirect",
-                                             "patch_size", "luminaires", "sensors"}));
+                                             "patch_size", "radiosity_tolerance", "luminaires", "sensors"}));
 }
 
 TEST_F(SceneTest, RoundTripKeepsAbsentOptionals) {

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <map>
 #include <optional>
@@ -19,6 +20,7 @@
 #include "host/indirect/basic_method.hpp"
 #include "host/indirect/indirect_solver.hpp"
 #include "host/indirect/radiosity.hpp"
+#include "host/indirect/hierarchical.hpp"
 #include "host/indirect/radiosity_any.hpp"
 #include "host/scene/wall_bands.hpp"
 
@@ -43,56 +45,59 @@ void check_gather_budget(const Scene& scene, long long patches) {
                    " in radiosity mode; use fewer sensors or areas, fixed view azimuths, or a larger /patch_size");
 }
 
-// The radiosity mode's matrices grow with the square of the patch count: refuse, before
-// anything is allocated, a patch size that would not fit (the message suggests the smallest
-// patch size that does).
-void check_patch_budget(const Scene& scene, double workplane_height, double luminaire_plane_height) {
-  const auto count = [&](double p) {
-    return detail::requested_patch_count(scene.room, workplane_height, luminaire_plane_height, p);
-  };
-  const long long n = count(scene.patch_size);
-  if (n <= detail::k_max_radiosity_patches) {
-    check_gather_budget(scene, n);
-    return;
-  }
-  double lo = scene.patch_size, hi = 2.0;
-  for (int i = 0; i < 60; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (count(mid) <= detail::k_max_radiosity_patches ? hi : lo) = mid;
-  }
-  // Round up to 3 significant digits, then step until it fits.
-  const double scale = std::pow(10.0, std::floor(std::log10(hi)) - 2);
-  double suggestion = std::ceil(hi / scale) * scale;
-  while (count(suggestion) > detail::k_max_radiosity_patches) suggestion += scale;
+// The dense exchange's matrices grow with the square of the patch count: refuse, before
+// anything is allocated, a patch size that would not fit when the scene asks for the dense
+// exchange (the message suggests the smallest patch size that does, and the hierarchy).
+[[noreturn]] void refuse_dense(const Scene& scene, long long n, const std::function<long long(double)>& count,
+                               const char* where_faces) {
+  double suggestion = scene.patch_size;
+  while (count(suggestion) > detail::k_max_radiosity_patches && suggestion < 2.0) suggestion *= 1.01;
   char given[32], buf[32];
   std::snprintf(given, sizeof given, "%g", scene.patch_size);
   std::snprintf(buf, sizeof buf, "%.3g", suggestion);
-  throw InputError(scene.name + ": /patch_size: " + given + " m gives " + std::to_string(n) +
-                   " patches; the radiosity mode handles at most " + std::to_string(detail::k_max_radiosity_patches) +
-                   " (its matrices grow with the square); use patch_size >= " + buf);
+  throw InputError(scene.name + ": /patch_size: " + given + " m gives " + std::to_string(n) + " patches" + where_faces +
+                   "; the dense exchange handles at most " + std::to_string(detail::k_max_radiosity_patches) +
+                   " (its matrices grow with the square); use patch_size >= " + buf +
+                   ", or the hierarchical exchange (--exchange hierarchical or auto)");
 }
 
-// The same for a room of any shape: its faces (room and obstacles) cut into patches.
-void check_any_patch_budget(const Scene& scene) {
+// The patches of the radiosity mode, and which exchange computes them: the dense one up to
+// k_max_radiosity_patches (and where the options ask for it), the hierarchical one beyond.
+// Every budget is checked here, before anything is allocated.
+bool hierarchical_exchange(const Scene& scene, const EngineOptions& options) {
   const std::vector<SceneFace> faces = scene_faces(scene);
   Scene probe = scene;
-  const auto count = [&](double p) {
+  // Patches of the hierarchy (and of the dense exchange in a room of any shape): blocks of
+  // whole texels. The box room's dense exchange cuts its own patches at patch_size.
+  const auto any_count = [&](double p) {
     probe.patch_size = p;
     return detail::requested_any_patch_count(probe, faces);
   };
-  const long long n = count(scene.patch_size);
-  if (n <= detail::k_max_radiosity_patches) {
-    check_gather_budget(scene, n);
-    return;
+  const auto dense_count = [&](double p) {
+    if (!scene.is_empty_box()) return any_count(p);
+    return detail::requested_patch_count(scene.room, scene.workplane_height, scene.effective_luminaire_plane_height(), p);
+  };
+  const char* where_faces = scene.is_empty_box() ? "" : " over the room's and the obstacles' faces";
+  const long long n_dense = dense_count(scene.patch_size);
+  bool hierarchy = options.exchange == RadiosityExchange::hierarchical;
+  if (options.exchange == RadiosityExchange::automatic) hierarchy = n_dense > detail::k_max_radiosity_patches;
+  if (!hierarchy) {
+    if (n_dense > detail::k_max_radiosity_patches) refuse_dense(scene, n_dense, dense_count, where_faces);
+    check_gather_budget(scene, n_dense);
+    return false;
   }
-  double suggestion = scene.patch_size;
-  while (count(suggestion) > detail::k_max_radiosity_patches && suggestion < 2.0) suggestion *= 1.05;
-  char given[32], buf[32];
-  std::snprintf(given, sizeof given, "%g", scene.patch_size);
-  std::snprintf(buf, sizeof buf, "%.3g", suggestion);
-  throw InputError(scene.name + ": /patch_size: " + given + " m gives " + std::to_string(n) +
-                   " patches over the room's and the obstacles' faces; the radiosity mode handles at most " +
-                   std::to_string(detail::k_max_radiosity_patches) + " (its matrices grow with the square); use patch_size >= " + buf);
+  const long long n = any_count(scene.patch_size);
+  if (n > detail::k_max_hierarchical_patches) {
+    double suggestion = scene.patch_size;
+    while (any_count(suggestion) > detail::k_max_hierarchical_patches && suggestion < 2.0) suggestion *= 1.01;
+    char given[32], buf[32];
+    std::snprintf(given, sizeof given, "%g", scene.patch_size);
+    std::snprintf(buf, sizeof buf, "%.3g", suggestion);
+    throw InputError(scene.name + ": /patch_size: " + given + " m gives " + std::to_string(n) + " patches" + where_faces +
+                     " (blocks of whole texels); the hierarchical exchange handles at most " +
+                     std::to_string(detail::k_max_hierarchical_patches) + "; use patch_size >= " + buf);
+  }
+  return true;
 }
 
 // The indirect mode an engine runs (none: direct only); the options override the scene.
@@ -105,17 +110,11 @@ std::optional<IndirectMode> effective_mode(const Scene& scene, const EngineOptio
 // scene fails as InputError whether or not a device is present.
 Scene validated(Scene scene, const EngineOptions& options) {
   validate_scene(scene);
-  if (!scene.is_empty_box()) {
-    const std::optional<IndirectMode> mode = effective_mode(scene, options);
-    if (mode == IndirectMode::basic)
-      throw InputError(scene.name + ": /indirect: --indirect basic: the CIE Basic Method assumes an empty rectangular "
-                                    "room; a room with an outline or obstacles is computed in radiosity mode");
-    if (mode) check_any_patch_budget(scene);
-    return scene;
-  }
-  if (effective_mode(scene, options) == IndirectMode::radiosity) {
-    check_patch_budget(scene, scene.workplane_height, scene.effective_luminaire_plane_height());
-  }
+  const std::optional<IndirectMode> mode = effective_mode(scene, options);
+  if (!scene.is_empty_box() && mode == IndirectMode::basic)
+    throw InputError(scene.name + ": /indirect: --indirect basic: the CIE Basic Method assumes an empty rectangular "
+                                  "room; a room with an outline or obstacles is computed in radiosity mode");
+  if (mode == IndirectMode::radiosity || (mode && !scene.is_empty_box())) hierarchical_exchange(scene, options);
   return scene;
 }
 
@@ -132,7 +131,8 @@ struct Engine::Impl {
   std::vector<SceneFace> general_faces;
   std::vector<FaceGrid> general_grids;
   std::vector<std::vector<CellPart>> general_parts;
-  std::unique_ptr<detail::AnyRadiosity> any_radiosity;  // radiosity in such a room
+  std::unique_ptr<detail::AnyRadiosity> any_radiosity;  // radiosity in such a room: dense exchange,
+  std::unique_ptr<detail::HierarchicalRadiosity> hier_radiosity;  // or hierarchical (also a large box)
   detail::WallBands bands;
   std::vector<const Photometry*> distributions;  // unique, atlas order
   std::vector<int> luminaire_lid;                // per luminaire
@@ -166,7 +166,12 @@ struct Engine::Impl {
   Impl(Scene s, const EngineOptions& o) : scene(validated(std::move(s), o)), options(o), runtime(o.device) {
     geometry_key = scene_geometry_key(scene);
     bands = {scene.workplane_height, scene.effective_luminaire_plane_height()};
-    general = !scene.is_empty_box();
+    // A box room whose radiosity takes the hierarchical exchange is computed like a room of
+    // any shape (its seven faces are scene_faces(), the same grids).
+    const std::optional<IndirectMode> mode = effective_mode(scene, options);
+    const bool hierarchy = mode && (mode == IndirectMode::radiosity || !scene.is_empty_box()) &&
+                           hierarchical_exchange(scene, options);
+    general = !scene.is_empty_box() || hierarchy;
     checks = std::make_unique<detail::DesignChecks>(scene);
     probes = scene.sensors;
     probes.insert(probes.end(), checks->probes().begin(), checks->probes().end());
@@ -218,7 +223,10 @@ struct Engine::Impl {
         general_parts.push_back(cell_parts(f));
       }
       detail::OccludedGeometry geometry = detail::make_occluded_geometry(scene, general_faces, general_parts);
-      if (effective_mode(scene, options))
+      if (hierarchy)
+        hier_radiosity = std::make_unique<detail::HierarchicalRadiosity>(runtime, scene, general_faces, general_parts,
+                                                                         geometry.occluders, &probes, scene.radiosity_tolerance);
+      else if (mode)
         any_radiosity = std::make_unique<detail::AnyRadiosity>(runtime, scene, general_faces, general_parts,
                                                                geometry.occluders, true, &probes);
       direct = std::make_unique<detail::DirectEngine>(runtime, std::move(geometry), distributions, entries);
@@ -244,7 +252,6 @@ struct Engine::Impl {
                                           bands.luminaire_plane_height});
     const std::array<double, k_surface_count> reflectance = resolve_reflectances();
     const detail::IndirectGeometry geometry{&grids, bands, &system, &probes};
-    const std::optional<IndirectMode> mode = effective_mode(scene, options);
     if (!mode) {
       indirect = detail::make_direct_only(geometry);
     } else if (*mode == IndirectMode::basic) {
@@ -356,6 +363,7 @@ struct Engine::Impl {
     res.utilance = res.luminaire_lumens > 0 ? wp_flux / res.luminaire_lumens : 0.0;
     fill_sensors(res, sensor_indirect);
     res.solver = sol.report;
+    if (res.indirect_mode == std::string("radiosity")) res.solver.exchange = "dense";
     res.warnings = runtime.warnings();
     res.warnings.insert(res.warnings.end(), indirect->setup_warnings().begin(), indirect->setup_warnings().end());
     res.warnings.insert(res.warnings.end(), sol.warnings.begin(), sol.warnings.end());
@@ -369,12 +377,14 @@ struct Engine::Impl {
   Results compute_general() {
     const auto t0 = Clock::now();
     Results res;
-    res.indirect_mode = any_radiosity ? "radiosity" : "none";
+    const bool radiosity = any_radiosity || hier_radiosity;
+    res.indirect_mode = radiosity ? "radiosity" : "none";
     fill_header(res);
     run_direct();
     const double mf = scene.maintenance_factor;
     detail::AnyRadiosityRun rad;
     if (any_radiosity) any_radiosity->run(last_run.direct_lux, rad);
+    if (hier_radiosity) hier_radiosity->run(last_run.direct_lux, rad);
     std::size_t first = 0;
     // Every obstacle, in scene order, with the faces it kept (none when all lie flat against others).
     for (const Obstacle& o : scene.obstacles) res.obstacles.push_back({o.name, {}});
@@ -388,7 +398,7 @@ struct Engine::Impl {
       const std::size_t n = fr.grid.texel_count();
       fr.direct_lux.resize(n);
       fr.indirect_lux.assign(n, 0.0f);
-      if (any_radiosity)
+      if (radiosity)
         for (std::size_t i = 0; i < n; ++i) fr.indirect_lux[i] = static_cast<float>(mf) * rad.indirect_lux[first + i];
       fr.outline_uv = sf.region;
       if (!parts.empty()) {
@@ -459,20 +469,23 @@ struct Engine::Impl {
     // Utilance: a ratio of initial fluxes (CIE 52), so without the maintenance factor.
     res.utilance = res.luminaire_lumens > 0 ? wp.mean_lux * wp.area_m2 / mf / res.luminaire_lumens : 0.0;
     std::vector<double> sensor_indirect(probes.size(), 0.0);
-    if (any_radiosity)
+    if (radiosity)
       for (std::size_t i = 0; i < sensor_indirect.size(); ++i) sensor_indirect[i] = mf * rad.sensor_indirect_lux[i];
     fill_sensors(res, sensor_indirect);
     res.solver = SolverReport{};
-    if (any_radiosity) {
-      res.solver.method = "radiosity-pcg";
+    if (radiosity) {
+      res.solver.method = hier_radiosity ? "radiosity-bicgstab" : "radiosity-pcg";
       res.solver.iterations = rad.solve.iterations;
       res.solver.relative_residual = rad.solve.relative_residual;
       res.solver.tolerance = detail::k_radiosity_solve_tolerance;
       res.solver.converged = rad.solve.relative_residual <= detail::k_radiosity_solve_tolerance;
-      res.solver.patches = any_radiosity->patch_count();
+      res.solver.patches = hier_radiosity ? hier_radiosity->patch_count() : any_radiosity->patch_count();
+      res.solver.exchange = hier_radiosity ? "hierarchical" : "dense";
+      res.solver.links = rad.links;
+      res.solver.radiosity_tolerance = hier_radiosity ? scene.radiosity_tolerance : 0.0;
     }
     res.warnings = runtime.warnings();
-    if (any_radiosity && !res.solver.converged)
+    if (radiosity && !res.solver.converged)
       res.warnings.push_back("the radiosity solve stopped at relative residual " + std::to_string(rad.solve.relative_residual) +
                              " above its tolerance");
     fill_timing(res, rad.solve.milliseconds, rad.gather_ms, t0);
@@ -620,7 +633,7 @@ const Scene& Engine::scene() const { return impl_->scene; }
 std::string Engine::device_name() const { return impl_->runtime.display_name(); }
 std::string Engine::indirect_mode() const {
   if (impl_->indirect) return impl_->indirect->mode();
-  return impl_->any_radiosity ? "radiosity" : "none";
+  return impl_->any_radiosity || impl_->hier_radiosity ? "radiosity" : "none";
 }
 std::size_t Engine::texel_count() const { return impl_->direct->texel_count(); }
 KernelBuildInfo Engine::kernel_build() const {

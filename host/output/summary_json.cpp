@@ -139,10 +139,13 @@ nlohmann::ordered_json summary_object(const Results& r, const ColorScale& scale)
                  {"tolerance", sr.tolerance},
                  {"converged", sr.converged}};
   if (r.indirect_mode == "radiosity") {
-    j["radiosity"] = {{"patches", sr.patches},
+    j["radiosity"] = {{"exchange", sr.exchange},
+                      {"patches", sr.patches},
                       {"residual", sr.relative_residual},
                       {"iterations", sr.iterations},
-                      {"solver_tolerance", sr.tolerance}};
+                      {"solver_tolerance", sr.tolerance},
+                      {"tolerance", sr.radiosity_tolerance}};
+    if (sr.exchange == "hierarchical") j["radiosity"]["links"] = sr.links;
   }
   j["warnings"] = r.warnings;
   j["color_scale"] = {{"min_lux", scale.min_lux},

@@ -20,11 +20,19 @@
 
 namespace luxgrid {
 
+/// How the radiosity mode exchanges light between patches (docs/method.md).
+enum class RadiosityExchange {
+  automatic,     ///< dense up to 8192 patches, hierarchical beyond
+  dense,         ///< every pair of patches (refused above 8192 patches)
+  hierarchical,  ///< links between quadtree nodes at scene.radiosity_tolerance
+};
+
 /// How an Engine picks its OpenCL device and its indirect method (the CLI's compute options).
 struct EngineOptions {
   std::string device;                   ///< `--device` spec; empty = $LUXGRID_DEVICE or the default rule
   bool direct_only = false;             ///< no interreflections: every indirect figure is 0
   std::optional<IndirectMode> indirect; ///< overrides the scene's "indirect"
+  RadiosityExchange exchange = RadiosityExchange::automatic;  ///< `--exchange`
 };
 
 /// Timing and agreement of the single-threaded scalar C++ loop (no OpenCL) computing the same

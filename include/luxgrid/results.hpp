@@ -192,6 +192,9 @@ struct SolverReport {
   double tolerance = 0.0;          ///< stopping tolerance of an iterative method (0 for a direct solve)
   bool converged = true;           ///< false when an iterative method stopped above its tolerance
   std::size_t patches = 0;         ///< radiosity patches (0 in the other modes)
+  std::string exchange;            ///< radiosity mode: "dense" or "hierarchical" (empty in the other modes)
+  std::size_t links = 0;           ///< hierarchical exchange: its links (0 for the dense exchange)
+  double radiosity_tolerance = 0.0;  ///< hierarchical exchange: the scene's radiosity_tolerance (0: dense, exact)
 };
 
 /// Everything one Engine::compute() produces: a plain, copyable value that stays valid after

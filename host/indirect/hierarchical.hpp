@@ -1,0 +1,109 @@
+#pragma once
+// The hierarchical exchange of the radiosity mode (docs/method.md, "Hierarchical exchange"):
+// rooms of building scale, where the dense exchange (n^2 form factors) no longer fits.
+//
+// Every face's patches (AnyPatchLayout, the same as the dense exchange's) are the leaves of a
+// quadtree over the face: the sources. Every receiver (a patch, a working-plane node, a
+// sensor) gathers from source nodes, each at the coarsest level where the link's estimated
+// error, F (size_s / d), is at most k_link_error_per_tolerance * radiosity_tolerance and the
+// node is in view all or nothing; otherwise the node is split. This is the source half of
+// hierarchical radiosity (Hanrahan, Salzman, Aupperle 1991) with an oracle that does not depend
+// on the emission, so the links survive a luminaire move. Receivers stay at full resolution:
+// each link's F is the exact mean over its receiver of the form factor to the node's rectangle
+// (Gauss points, Lambert's formula), so a uniformly bright node is gathered exactly and the
+// only approximation is the radiosity's variation across a node far away. Each link's F is
+// computed once, on the device, with the occluders' visibility.
+//
+// An update solves (I - rho K) B = rho E with BiCGSTAB, warm-started, where K pulls the
+// radiosities up the trees and gathers along the links. Closure: each leaf's links (those of
+// the leaf and of its ancestors) carry a fraction c of the flux it emits; the solve emits B / c,
+// so every lumen leaving a patch arrives somewhere (energy balance exact to the solve's
+// tolerance).
+#include <luxgrid/geometry.hpp>
+#include <luxgrid/scene.hpp>
+
+#include <cstdint>
+#include <vector>
+
+#include "host/cl/cl_runtime.hpp"
+#include "host/indirect/radiosity_any.hpp"
+#include "host/scene/occluders.hpp"
+
+namespace luxgrid::detail {
+
+/// Directed links the hierarchical exchange may hold (8 bytes each, plus 16 while they are
+/// evaluated): about 1 GiB at most, refused before evaluation with what to change.
+inline constexpr long long k_max_hierarchical_links = 40'000'000;
+/// Patches (leaves) the hierarchical exchange may hold.
+inline constexpr long long k_max_hierarchical_patches = 2'000'000;
+/// The refinement oracle's scale: a link is kept when F (size_r + size_s) / d is at most this
+/// times radiosity_tolerance (calibrated in docs/method.md against the dense exchange).
+inline constexpr double k_link_error_per_tolerance = 0.05;
+
+class HierarchicalRadiosity {
+ public:
+  /// As AnyRadiosity; `tolerance`: the scene's radiosity_tolerance.
+  HierarchicalRadiosity(ClRuntime& runtime, const Scene& scene, const std::vector<SceneFace>& faces,
+                        const std::vector<std::vector<CellPart>>& parts, const Occluders& occluders,
+                        const std::vector<Sensor>* points, double tolerance);
+
+  /// One update from the flat direct texel values (initial lux, face order); the solve starts
+  /// from the previous update's radiosities.
+  void run(const std::vector<float>& direct_lux, AnyRadiosityRun& out);
+
+  const AnyPatchLayout& layout() const { return layout_; }
+  std::size_t patch_count() const { return layout_.patches.size(); }
+  std::size_t link_count() const { return src_.size(); }
+  std::size_t node_count() const { return nodes_.size(); }
+  double setup_ms() const { return setup_ms_; }
+  /// Largest |c - 1| over the leaves before the closure correction.
+  double closure_defect() const { return closure_defect_; }
+
+ private:
+  struct Node {
+    int child[4] = {-1, -1, -1, -1};
+    int parent = -1;
+    int patch = -1;         // a leaf of the enclosure: its patch
+    int point = -1;         // a receiver-only leaf: its point (working plane, then sensors)
+    bool cylinder = false;  // a cylindrical sensor
+    double area = 0.0;      // present area (0 for a point)
+    double size = 0.0;      // the rectangle's diagonal (0 for a point)
+    Vec3 centre{0, 0, 0};   // area-weighted centroid (a point's position)
+    Vec3 corner{0, 0, 0}, u{0, 0, 0}, v{0, 0, 0}, normal{0, 0, 0};
+    double fill = 1.0;      // area / rectangle area
+    int tu0 = 0, tu1 = 0, tv0 = 0, tv1 = 0;  // texel range on its face
+    bool leaf() const { return child[0] < 0; }
+  };
+
+  int build_face(std::size_t face, const std::vector<int>& blocks, int nbu, int nbv, int c0, int c1, int r0, int r1,
+                 int parent);
+  void finish_node(int index, std::size_t face);
+  void refine(int r, int s, std::vector<std::int32_t>& out, long long& budget) const;
+  void gather(std::size_t first, std::size_t last, const std::vector<double>& Bp, std::vector<double>& H) const;
+  void pull(const std::vector<double>& B);
+  void gather_rows(std::size_t first, std::size_t last, std::vector<double>& H) const;
+  void apply(const std::vector<double>& B, std::vector<double>& H, bool all_receivers);
+  void gather_points();
+
+  AnyPatchLayout layout_;
+  const Occluders* occluders_ = nullptr;  // during construction only
+  std::vector<Node> nodes_;               // the sources' trees, then one node per point
+  std::size_t source_nodes_ = 0;          // nodes [0, source_nodes_) are the sources' trees
+  std::vector<int> receiver_node_;        // per receiver (patches, then points): its node
+  std::vector<int> leaf_of_patch_;
+  double epsilon_ = 0.0;
+  // Links in rows by receiver (CSR; patches, then points): row i holds [start_[i], start_[i + 1]).
+  std::vector<std::size_t> start_;
+  std::vector<std::int32_t> src_;
+  std::vector<float> coef_;
+  std::vector<double> inv_closure_;       // per patch: 1 / c
+  std::vector<double> rho_;
+  std::vector<double> warm_B_;
+  std::vector<double> warm_H_;  // K warm_B_ for every receiver (patches, then points)
+  // Scratch of apply().
+  std::vector<double> Bp_, H_;
+  double closure_defect_ = 0.0;
+  double setup_ms_ = 0.0;
+};
+
+}  // namespace luxgrid::detail
