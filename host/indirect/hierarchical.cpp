@@ -322,15 +322,13 @@ HierarchicalRadiosity::HierarchicalRadiosity(ClRuntime& runtime, const Scene& sc
     }
   for (std::size_t i = 0; i < source_nodes_; ++i)
     if (nodes_[i].parent >= 0) c[i] += c[static_cast<std::size_t>(nodes_[i].parent)];
-  inv_closure_.assign(layout_.patches.size(), 1.0);
+  closure_.resize(layout_.patches.size());
   rho_.resize(layout_.patches.size());
   closure_defect_ = 0.0;
   for (std::size_t p = 0; p < layout_.patches.size(); ++p) {
     rho_[p] = layout_.patches[p].rho;
-    const double cp = c[static_cast<std::size_t>(leaf_of_patch_[p])];
-    closure_defect_ = std::max(closure_defect_, std::fabs(cp - 1.0));
-    // A patch whose links carry almost nothing (it sees no other face) keeps its emission.
-    if (cp > 0.5) inv_closure_[p] = 1.0 / cp;
+    closure_[p] = c[static_cast<std::size_t>(leaf_of_patch_[p])];
+    closure_defect_ = std::max(closure_defect_, std::fabs(closure_[p] - 1.0));
   }
   setup_ms_ = ms_since(t0);
 }
@@ -340,7 +338,7 @@ void HierarchicalRadiosity::gather(std::size_t first, std::size_t last, const st
   for (std::size_t i = first; i < last; ++i) {
     double h = 0.0;
     for (std::size_t k = start_[i]; k < start_[i + 1]; ++k) h += static_cast<double>(coef_[k]) * Bp[static_cast<std::size_t>(src_[k])];
-    H[i] = h;
+    H[i] = gamma_ * h;
   }
 }
 
@@ -351,7 +349,7 @@ void HierarchicalRadiosity::pull(const std::vector<double>& B) {
   for (std::size_t i = source_nodes_; i-- > 0;) {
     const Node& n = nodes_[i];
     if (n.patch >= 0) {
-      Bp_[i] = B[static_cast<std::size_t>(n.patch)] * inv_closure_[static_cast<std::size_t>(n.patch)];
+      Bp_[i] = B[static_cast<std::size_t>(n.patch)];
       continue;
     }
     double s = 0.0;
@@ -390,12 +388,23 @@ void HierarchicalRadiosity::gather_points() {
   gather_rows(layout_.patches.size(), receiver_node_.size(), warm_H_);
 }
 
+double HierarchicalRadiosity::energy_factor(const std::vector<double>& B) const {
+  // gamma = sum A B / sum A B c: the links then carry exactly the flux the patches emit. With
+  // no light yet, the factor of a uniform radiosity.
+  double emitted = 0, carried = 0;
+  for (std::size_t p = 0; p < closure_.size(); ++p) {
+    const double a = layout_.patches[p].area, w = B.empty() ? 1.0 : B[p];
+    emitted += a * w;
+    carried += a * w * closure_[p];
+  }
+  if (!(emitted > 0)) return energy_factor({});
+  return carried > 0 ? emitted / carried : 1.0;
+}
+
 void HierarchicalRadiosity::run(const std::vector<float>& direct_lux, AnyRadiosityRun& out) {
   const auto t0 = Clock::now();
   const std::size_t n = layout_.patches.size();
   const std::vector<double> E = layout_.patch_direct(direct_lux);
-  // (I - rho K) B = rho E by BiCGSTAB (K is not symmetric once the closure is corrected),
-  // from the last update's radiosities.
   std::vector<double> b(n), Kp(n), Ks(n);
   double bnorm = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -421,8 +430,16 @@ void HierarchicalRadiosity::run(const std::vector<float>& direct_lux, AnyRadiosi
   const auto s0 = Clock::now();
   // K x of the start value: the last update's final gather when x is its answer.
   if (warm_H_.size() != receiver_node_.size()) apply(x, warm_H_, true);
+  // K carries the energy factor gamma of the answer, which depends on it: solve with the
+  // factor of the start value, then again while the answer's factor differs (once or twice
+  // from a cold start; a drag changes it by far less than the 1e-8 that asks for a repeat).
+  const auto set_factor = [&](double g) {
+    for (double& h : warm_H_) h *= g / gamma_;
+    gamma_ = g;
+  };
+  set_factor(energy_factor(x));
   bool moved = false;
-  if (bnorm > 0) {
+  for (int round = 0; round < 8 && bnorm > 0; ++round) {
     std::vector<double> r(n), r0, p(n, 0.0), v(n, 0.0), s(n), t(n);
     for (std::size_t i = 0; i < n; ++i) r[i] = b[i] - (x[i] - rho_[i] * warm_H_[i]);
     r0 = r;
@@ -459,7 +476,11 @@ void HierarchicalRadiosity::run(const std::vector<float>& direct_lux, AnyRadiosi
       st.relative_residual = std::sqrt(dotv(r, r)) / bnorm;
       if (omega == 0.0) break;
     }
-  } else {
+    const double g = energy_factor(x);
+    if (std::fabs(g / gamma_ - 1.0) < 1e-8) break;
+    set_factor(g);
+  }
+  if (!(bnorm > 0)) {
     moved = std::any_of(x.begin(), x.end(), [](double v) { return v != 0.0; });
     x.assign(n, 0.0);
     if (moved) std::fill(warm_H_.begin(), warm_H_.end(), 0.0);

@@ -16,9 +16,11 @@
 //
 // An update solves (I - rho K) B = rho E with BiCGSTAB, warm-started, where K pulls the
 // radiosities up the trees and gathers along the links. Closure: each leaf's links (those of
-// the leaf and of its ancestors) carry a fraction c of the flux it emits; the solve emits B / c,
-// so every lumen leaving a patch arrives somewhere (energy balance exact to the solve's
-// tolerance).
+// the leaf and of its ancestors) carry a fraction c of the flux it emits, within a few per cent
+// of 1 (a node stands for its leaves with its mean kernel). K carries one factor, gamma =
+// sum A B / sum A B c of the answer, so that every lumen leaving the patches arrives somewhere
+// (energy balance exact to the solve's tolerance) without moving light between patches: a
+// per-patch 1 / c would double the local error (docs/method.md).
 #include <luxgrid/geometry.hpp>
 #include <luxgrid/scene.hpp>
 
@@ -38,7 +40,7 @@ inline constexpr long long k_max_hierarchical_links = 40'000'000;
 inline constexpr long long k_max_hierarchical_patches = 2'000'000;
 /// The refinement oracle's scale: a link is kept when F (size_r + size_s) / d is at most this
 /// times radiosity_tolerance (calibrated in docs/method.md against the dense exchange).
-inline constexpr double k_link_error_per_tolerance = 0.05;
+inline constexpr double k_link_error_per_tolerance = 0.04;
 
 class HierarchicalRadiosity {
  public:
@@ -84,6 +86,7 @@ class HierarchicalRadiosity {
   void gather_rows(std::size_t first, std::size_t last, std::vector<double>& H) const;
   void apply(const std::vector<double>& B, std::vector<double>& H, bool all_receivers);
   void gather_points();
+  double energy_factor(const std::vector<double>& B) const;
 
   AnyPatchLayout layout_;
   const Occluders* occluders_ = nullptr;  // during construction only
@@ -96,7 +99,8 @@ class HierarchicalRadiosity {
   std::vector<std::size_t> start_;
   std::vector<std::int32_t> src_;
   std::vector<float> coef_;
-  std::vector<double> inv_closure_;       // per patch: 1 / c
+  std::vector<double> closure_;           // per patch: c
+  double gamma_ = 1.0;                    // the energy factor K carries (energy_factor)
   std::vector<double> rho_;
   std::vector<double> warm_B_;
   std::vector<double> warm_H_;  // K warm_B_ for every receiver (patches, then points)
