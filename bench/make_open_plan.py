@@ -3,7 +3,7 @@
 grid of recessed downlights, and optionally desks and cabinets. Used for bench/open-plan*.json
 and by scripts/scaling (docs/performance.md, "Building scale").
 
-  bench/make_open_plan.py LENGTH WIDTH [--desks] [--patch P] [--texel T] > scene.json
+  bench/make_open_plan.py LENGTH WIDTH [--desks] [--patch P] [--texel T] [--photometry F] > scene.json
 
 Luminaires: one per 12.5 m2 on a grid of nx x ny (nx/ny close to L/W), 3000 lm each at
 2.95 m; desks (1.6 x 0.8 x 0.75 m) one per 15 m2 in rows, cabinets (1.0 x 0.5 x 1.2 m) along
@@ -19,7 +19,7 @@ def grid(n_total, length, width):
     return nx, ny
 
 
-def scene(length, width, desks=False, patch=0.25, texel=0.125, name=None):
+def scene(length, width, desks=False, patch=0.25, texel=0.125, name=None, photometry="../examples/luminaires/downlight.ies"):
     area = length * width
     nx, ny = grid(max(1, round(area / 12.5)), length, width)
     s = {
@@ -33,7 +33,7 @@ def scene(length, width, desks=False, patch=0.25, texel=0.125, name=None):
         "indirect": "radiosity",
         "patch_size": patch,
         "luminaires": [
-            {"photometry": "../examples/luminaires/downlight.ies",
+            {"photometry": photometry,
              "position": [round((i + 0.5) * length / nx, 4), round((j + 0.5) * width / ny, 4), 2.95]}
             for j in range(ny) for i in range(nx)
         ],
@@ -66,8 +66,10 @@ def main():
     ap.add_argument("--patch", type=float, default=0.25)
     ap.add_argument("--texel", type=float, default=0.125)
     ap.add_argument("--name")
+    ap.add_argument("--photometry", default="../examples/luminaires/downlight.ies",
+                    help="the luminaires' file, relative to the scene's folder or absolute")
     a = ap.parse_args()
-    print(json.dumps(scene(a.length, a.width, a.desks, a.patch, a.texel, a.name), indent=1))
+    print(json.dumps(scene(a.length, a.width, a.desks, a.patch, a.texel, a.name, a.photometry), indent=1))
 
 
 if __name__ == "__main__":

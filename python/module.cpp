@@ -152,9 +152,13 @@ NB_MODULE(_luxgrid, m) {
       .def(
           "__init__",
           [](luxgrid::Engine* self, const luxgrid::Scene& scene, std::optional<std::string> device,
-             std::optional<std::string> indirect) {
+             std::optional<std::string> indirect, const std::string& exchange) {
             luxgrid::EngineOptions o;
             o.device = device.value_or("");
+            if (exchange == "dense") o.exchange = luxgrid::RadiosityExchange::dense;
+            else if (exchange == "hierarchical") o.exchange = luxgrid::RadiosityExchange::hierarchical;
+            else if (exchange != "auto")
+              throw luxgrid::InputError("exchange: expected 'auto', 'dense' or 'hierarchical', got '" + exchange + "'");
             if (indirect) {
               if (*indirect == "basic") o.indirect = luxgrid::IndirectMode::basic;
               else if (*indirect == "radiosity") o.indirect = luxgrid::IndirectMode::radiosity;
@@ -165,7 +169,8 @@ NB_MODULE(_luxgrid, m) {
             nb::gil_scoped_release release;
             new (self) luxgrid::Engine(std::move(copy), o);
           },
-          "scene"_a, "device"_a = nb::none(), "indirect"_a = nb::none())
+          "scene"_a, "device"_a = nb::none(), "indirect"_a = nb::none(), "exchange"_a = "auto",
+          "exchange: the radiosity exchange, 'auto' (dense up to 8192 patches), 'dense' or 'hierarchical'.")
       .def(
           "compute",
           [](luxgrid::Engine& e) {

@@ -9,6 +9,7 @@
 // The same patches (the layout's leaves) and the same direct input go to both sides, so what is
 // measured is the hierarchy's own error.
 #include <luxgrid/engine.hpp>
+#include <luxgrid/error.hpp>
 #include <luxgrid/geometry.hpp>
 
 #include <gtest/gtest.h>
@@ -305,6 +306,25 @@ TEST_F(HierarchicalRadiosity, FurnishedRoomKeepsTheEnergyBalance) {
   EXPECT_NEAR(absorbed / incident, 1.0, 1e-3) << incident << " lm in, " << absorbed << " lm absorbed";
   // And the direct flux is the luminaires' (the direct stage's own identity).
   EXPECT_NEAR(incident / r.luminaire_lumens, 1.0, 1e-3);
+}
+
+// The link budget is enforced as the links are found, before any form factor is computed, and
+// the refusal names the key to change. Here the 12 x 8 m room (about 0.9 million links at the
+// default) against a budget of 100 000.
+TEST_F(HierarchicalRadiosity, RefusesMoreLinksThanItsBudget) {
+  const Scene s = open_plan(12.0, 8.0, 0.5, 0.25, 0.01);
+  const std::vector<SceneFace> faces = scene_faces(s);
+  std::vector<std::vector<CellPart>> parts;
+  for (const SceneFace& f : faces) parts.push_back(cell_parts(f));
+  const detail::Occluders none;
+  try {
+    detail::HierarchicalRadiosity hr(runtime(), s, faces, parts, none, nullptr, 0.01, 100000);
+    FAIL() << "the budget was not checked";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind("/radiosity_tolerance: the hierarchical exchange needs more than 100000 links", 0), 0u) << msg;
+    EXPECT_NE(msg.find("use a larger radiosity_tolerance or patch_size"), std::string::npos) << msg;
+  }
 }
 
 }  // namespace

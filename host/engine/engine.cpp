@@ -90,9 +90,11 @@ bool hierarchical_exchange(const Scene& scene, const EngineOptions& options) {
   if (n > detail::k_max_hierarchical_patches) {
     double suggestion = scene.patch_size;
     while (any_count(suggestion) > detail::k_max_hierarchical_patches && suggestion < 2.0) suggestion *= 1.01;
-    char given[32], buf[32];
+    char given[32], buf[96];
     std::snprintf(given, sizeof given, "%g", scene.patch_size);
-    std::snprintf(buf, sizeof buf, "%.3g", suggestion);
+    const long texels = std::max(1L, std::lround(suggestion / scene.texel_size));
+    std::snprintf(buf, sizeof buf, "%.3g (blocks of %ld texels, about %.3g m)", suggestion, texels,
+                  static_cast<double>(texels) * scene.texel_size);
     throw InputError(scene.name + ": /patch_size: " + given + " m gives " + std::to_string(n) + " patches" + where_faces +
                      " (blocks of whole texels); the hierarchical exchange handles at most " +
                      std::to_string(detail::k_max_hierarchical_patches) + "; use patch_size >= " + buf);

@@ -179,16 +179,16 @@ void HierarchicalRadiosity::refine(int r, int s, std::vector<std::int32_t>& out,
     char buf[240];
     std::snprintf(buf, sizeof buf,
                   "/radiosity_tolerance: the hierarchical exchange needs more than %lld links at this tolerance "
-                  "and patch size (about 1 GiB); use a larger radiosity_tolerance or patch_size",
-                  k_max_hierarchical_links);
+                  "and patch size (8 bytes each); use a larger radiosity_tolerance or patch_size",
+                  link_budget_);
     throw InputError(buf);
   }
 }
 
 HierarchicalRadiosity::HierarchicalRadiosity(ClRuntime& runtime, const Scene& scene, const std::vector<SceneFace>& faces,
                                              const std::vector<std::vector<CellPart>>& parts, const Occluders& occluders,
-                                             const std::vector<Sensor>* points, double tolerance)
-    : layout_(make_any_patch_layout(scene, faces, parts, occluders, points ? *points : scene.sensors)) {
+                                             const std::vector<Sensor>* points, double tolerance, long long link_budget)
+    : link_budget_(link_budget), layout_(make_any_patch_layout(scene, faces, parts, occluders, points ? *points : scene.sensors)) {
   const auto t0 = Clock::now();
   epsilon_ = k_link_error_per_tolerance * tolerance;
   occluders_ = &occluders;
@@ -233,7 +233,7 @@ HierarchicalRadiosity::HierarchicalRadiosity(ClRuntime& runtime, const Scene& sc
   const std::size_t n_recv = receiver_node_.size();
   std::vector<std::int32_t> rows[2];
   std::vector<std::size_t> counts[2];
-  long long budget[2] = {k_max_hierarchical_links / 2, k_max_hierarchical_links / 2};
+  long long budget[2] = {link_budget_ / 2, link_budget_ - link_budget_ / 2};
   const std::size_t half = n_recv / 2;
   std::exception_ptr failure[2];
   const auto link_range = [&](int t, std::size_t first, std::size_t last) {

@@ -33,9 +33,10 @@
 
 namespace luxgrid::detail {
 
-/// Directed links the hierarchical exchange may hold (8 bytes each, plus 16 while they are
-/// evaluated): about 1 GiB at most, refused before evaluation with what to change.
-inline constexpr long long k_max_hierarchical_links = 40'000'000;
+/// Links the hierarchical exchange may hold (8 bytes each: 960 MB at most, about 100 million
+/// for a 2000 m2 floor at the defaults), refused as they are found, before their form factors
+/// are computed, with what to change.
+inline constexpr long long k_max_hierarchical_links = 120'000'000;
 /// Patches (leaves) the hierarchical exchange may hold.
 inline constexpr long long k_max_hierarchical_patches = 2'000'000;
 /// The refinement oracle's scale: a link is kept when F (size_r + size_s) / d is at most this
@@ -44,10 +45,12 @@ inline constexpr double k_link_error_per_tolerance = 0.04;
 
 class HierarchicalRadiosity {
  public:
-  /// As AnyRadiosity; `tolerance`: the scene's radiosity_tolerance.
+  /// As AnyRadiosity; `tolerance`: the scene's radiosity_tolerance. More links than
+  /// `link_budget` throw InputError (at /radiosity_tolerance) before any is evaluated.
   HierarchicalRadiosity(ClRuntime& runtime, const Scene& scene, const std::vector<SceneFace>& faces,
                         const std::vector<std::vector<CellPart>>& parts, const Occluders& occluders,
-                        const std::vector<Sensor>* points, double tolerance);
+                        const std::vector<Sensor>* points, double tolerance,
+                        long long link_budget = k_max_hierarchical_links);
 
   /// One update from the flat direct texel values (initial lux, face order); the solve starts
   /// from the previous update's radiosities.
@@ -81,6 +84,7 @@ class HierarchicalRadiosity {
                  int parent);
   void finish_node(int index, std::size_t face);
   void refine(int r, int s, std::vector<std::int32_t>& out, long long& budget) const;
+  long long link_budget_ = k_max_hierarchical_links;
   void gather(std::size_t first, std::size_t last, const std::vector<double>& Bp, std::vector<double>& H) const;
   void pull(const std::vector<double>& B);
   void gather_rows(std::size_t first, std::size_t last, std::vector<double>& H) const;

@@ -59,12 +59,14 @@ n=0
 run_timeout=()
 if command -v timeout > /dev/null; then run_timeout=(timeout 120); fi
 
-# expect_refused NAME EXPECTED_PREFIX [ALSO_CONTAINS]: NAME.json must exist in $work.
+# expect_refused NAME EXPECTED_PREFIX [ALSO_CONTAINS]: NAME.json must exist in $work; the
+# command line gets the options in the array `extra` (empty unless a case sets it).
+extra=()
 expect_refused() {
   local name=$1 expected=$2 contains=${3:-}
   n=$((n + 1))
   local out="out_$n"
-  "${run_timeout[@]}" "$luxgrid" compute "$name.json" -o "$work/$out" > "$name.stdout" 2> "$name.stderr"
+  "${run_timeout[@]}" "$luxgrid" compute "$name.json" -o "$work/$out" "${extra[@]}" > "$name.stdout" 2> "$name.stderr"
   local rc=$?
   local why=()
   [ "$rc" -eq 2 ] || why+=("exit status $rc, expected 2")
@@ -246,6 +248,25 @@ expect_refused too_many_points "too_many_points.json: /areas: " "ask for 231000 
 reset; SIZES='"texel_size": 0.1, "patch_size": 0.25, "maintenance_factor": 0.8, "indirect": "radiosity",'
 ROOM="$ROOM"' "sensors": '"$(sensors_json 90000)"','; scene gather_budget.json
 expect_refused gather_budget "" "GiB (limit 1 GiB) in radiosity mode"
+
+# The radiosity exchange: its tolerance, and the budgets of the dense and the hierarchical
+# exchange (docs/formats.md), each refused before anything is allocated.
+reset; SIZES='"texel_size": 0.1, "patch_size": 0.25, "radiosity_tolerance": 0, "maintenance_factor": 0.8,'; scene tolerance_zero.json
+expect_refused tolerance_zero "tolerance_zero.json: /radiosity_tolerance: " "must be in [0.001, 0.2]"
+reset; SIZES='"texel_size": 0.1, "patch_size": 0.25, "radiosity_tolerance": 0.5, "maintenance_factor": 0.8,'; scene tolerance_large.json
+expect_refused tolerance_large "tolerance_large.json: /radiosity_tolerance: " "got 0.5"
+reset; SIZES='"texel_size": 0.1, "patch_size": 0.25, "radiosity_tolerance": "1 %", "maintenance_factor": 0.8,'; scene tolerance_string.json
+expect_refused tolerance_string "tolerance_string.json: /radiosity_tolerance: " "expected a number"
+# 30 x 20 m at 0.25 m: 24 400 patches (wall rows cut at the two band planes), over the dense exchange's 8192 when it is asked for.
+reset; ROOM='"room": {"length": 30.0, "width": 20.0, "height": 3.0},'
+SIZES='"texel_size": 0.25, "patch_size": 0.25, "maintenance_factor": 0.8, "indirect": "radiosity",'; scene dense_budget.json
+extra=(--exchange dense)
+expect_refused dense_budget "dense_budget: /patch_size: 0.25 m gives 24400 patches" "the dense exchange handles at most 8192"
+extra=()
+# 60 x 40 m at 5 cm: 2.16 million patches, over the hierarchical exchange's 2 million.
+reset; ROOM='"room": {"length": 60.0, "width": 40.0, "height": 3.0},'
+SIZES='"texel_size": 0.05, "patch_size": 0.05, "maintenance_factor": 0.8, "indirect": "radiosity",'; scene hierarchy_budget.json
+expect_refused hierarchy_budget "hierarchy_budget: /patch_size: 0.05 m gives 2160000 patches" "hierarchical exchange handles at most 2000000; use patch_size >= "
 
 echo "$n cases, $failures failed"
 [ "$failures" -eq 0 ]

@@ -166,3 +166,21 @@ def test_read_photometry_gives_the_model():
     assert p["candela"].shape == (len(p["c_deg"]), len(p["gamma_deg"]))
     assert p["c_deg"][0] == 0 and p["c_deg"][-1] == 360 and p["gamma_deg"][-1] == 180
     assert float(p["candela"].max()) == pytest.approx(p["max_cd"], rel=1e-6)
+
+
+def test_the_radiosity_exchange_is_an_engine_option(office):
+    # The same room by the dense and the hierarchical exchange: summary.json says which ran, and
+    # the working plane's mean agrees to the hierarchy's tolerance (1 %; measured 0.1 %).
+    d = office.to_dict()
+    d["indirect"] = "radiosity"
+    for area in d.get("areas", []):
+        area.get("requirements", {}).pop("UGR_L", None)
+    scene = luxgrid.Scene.from_dict(d, os.path.dirname(OFFICE), office.name)
+    dense = luxgrid.Engine(scene, exchange="dense").compute().summary
+    hier = luxgrid.Engine(scene, exchange="hierarchical").compute().summary
+    assert dense["radiosity"]["exchange"] == "dense" and "links" not in dense["radiosity"]
+    assert hier["radiosity"]["exchange"] == "hierarchical" and hier["radiosity"]["links"] > 0
+    assert hier["radiosity"]["tolerance"] == 0.01
+    assert abs(hier["workplane"]["mean_lux"] / dense["workplane"]["mean_lux"] - 1) < 0.01
+    with pytest.raises(luxgrid.InputError, match="exchange: expected 'auto', 'dense' or 'hierarchical'"):
+        luxgrid.Engine(scene, exchange="sparse")
