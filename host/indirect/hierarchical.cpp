@@ -36,12 +36,6 @@ double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[
 double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
 lg_float4 f4(const Vec3& v, double w = 0.0) { return to_float4(v[0], v[1], v[2], w); }
 
-const std::vector<std::string>& program_files() {
-  static const std::vector<std::string> files = {"kernels/luxgrid_types.h", "kernels/lg_math.h", "kernels/occlusion.h",
-                                                 "kernels/radiosity.cl"};
-  return files;
-}
-
 }  // namespace
 
 int HierarchicalRadiosity::build_face(std::size_t face, const std::vector<int>& blocks, int nbu, int nbv, int c0, int c1,
@@ -281,7 +275,7 @@ HierarchicalRadiosity::HierarchicalRadiosity(ClRuntime& runtime, const Scene& sc
       device[i].normal = f4(n.normal, n.cylinder ? LG_SENSOR_CYLINDRICAL : 0);
     }
     try {
-      cl::Program program = runtime.build_program(program_files(), "-cl-std=CL1.2 -DLG_VISIBILITY");
+      cl::Program program = runtime.build_program(any_radiosity_program_files(), "-cl-std=CL1.2 -DLG_VISIBILITY");
       const DeviceOccluders occ(runtime, occluders);
       cl::Context& ctx = runtime.context();
       cl::Buffer nbuf(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, device.size() * sizeof(lg_any_patch), device.data());

@@ -68,13 +68,13 @@ bool covered(const Occluders& occluders, const Vec3& p, const Vec3& n) {
 
 lg_float4 f4(const Vec3& v, double w = 0.0) { return to_float4(v[0], v[1], v[2], w); }
 
-const std::vector<std::string>& program_files() {
+}  // namespace
+
+const std::vector<std::string>& any_radiosity_program_files() {
   static const std::vector<std::string> files = {"kernels/luxgrid_types.h", "kernels/lg_math.h", "kernels/occlusion.h",
                                                  "kernels/radiosity.cl"};
   return files;
 }
-
-}  // namespace
 
 long long requested_any_patch_count(const Scene& s, const std::vector<SceneFace>& faces) {
   const double lp = s.effective_luminaire_plane_height();
@@ -231,7 +231,7 @@ AnyRadiosity::AnyRadiosity(ClRuntime& runtime, const Scene& scene, const std::ve
   G_.assign(n * n, 0.0f);
   K_.assign(points_ * n, 0.0f);
   try {
-    cl::Program program = runtime.build_program(program_files(), "-cl-std=CL1.2 -DLG_VISIBILITY");
+    cl::Program program = runtime.build_program(any_radiosity_program_files(), "-cl-std=CL1.2 -DLG_VISIBILITY");
     const DeviceOccluders occ(runtime, occluders);
     cl::Context& ctx = runtime.context();
     std::vector<lg_any_patch> d = device;

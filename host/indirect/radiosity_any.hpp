@@ -33,6 +33,9 @@ struct AnyPatch {
   Vec3 centre{0, 0, 0};
 };
 
+/// The embedded files of the radiosity program with visibility (-DLG_VISIBILITY), in build order.
+const std::vector<std::string>& any_radiosity_program_files();
+
 /// Patches the scene's faces cut into, counted without building them (for the budget).
 long long requested_any_patch_count(const Scene& scene, const std::vector<SceneFace>& faces);
 

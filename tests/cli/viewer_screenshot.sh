@@ -133,3 +133,15 @@ def check(png, probes_path):
 for k in range(1, len(sys.argv), 2):
     check(sys.argv[k], sys.argv[k + 1])
 PY
+
+# A drag in the 600 m2 open-plan office (hierarchical radiosity, 48 downlights): the viewer's
+# scripted drag moves luminaire 0 three times around the room, recomputing and redrawing each
+# time. Its timings are a benchmark (docs/viewer.md), not a check; what is checked is that every
+# update of the drag came back.
+xvfb-run -a -s "-screen 0 1280x1024x24" \
+  "$luxgrid" view "$src/bench/open-plan.json" --benchmark-drag 3 --size 640x480 >drag.txt 2>drag-err.txt ||
+  fail "drag in the open-plan office failed: $(cat drag-err.txt)"
+cat drag.txt
+grep -q "open-plan-30x20, 48 luminaires, 134400 texels (texel 0.125 m), 3 updates of luminaire 0" drag.txt ||
+  fail "the drag did not report its 3 updates"
+grep -q "median ms: update" drag.txt || fail "the drag reported no update times"
