@@ -1075,6 +1075,12 @@ LG_INLINE void lg_angle_derivatives8(float8 lx, float8 ly, float8 lz, float8 inv
 /* Eight slots per work item with explicit float8 arithmetic (CPU devices: one AVX lane per
  * texel; PoCL does not vectorise the scalar kernel across work items because of its luminaire
  * loop). Same operations as lg_direct_far, lane by lane. */
+/* The lanes that entry `lum` sends nothing to: outside its band, or behind a part that emits to
+ * its own side only (the float8 twin of lg_faces_away). */
+inline int8 lg_skipped8(LG_LUM_SPACE const lg_luminaire* lum, int8 in_band, float8 dx, float8 dy, float8 dz, float reach) {
+  return ~in_band | (dx * lum->facing.x + dy * lum->facing.y + dz * lum->facing.z < -reach);
+}
+
 __kernel void lg_direct_far8(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE const lg_luminaire* lums,
                              const int luminaire_count, __constant const lg_lid* lids, LG_LID_TABLE_PARAM,
                              __global const float* angles, __global const int* luts, const int slot_count,
@@ -1291,7 +1297,7 @@ __kernel void lg_direct_far8(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE co
       }
 #ifdef LG_OCCLUSION
       {
-        const int8 away = ~in_band | (dx * lum->facing.x + dy * lum->facing.y + dz * lum->facing.z < -reach);
+        const int8 away = lg_skipped8(lum, in_band, dx, dy, dz, reach);
         e_all += select(select(lum->position.w * value, (float8)(0.0f), r2 <= near_r2), (float8)(0.0f), away);
       }
       const ulong group_mask = occluded && lg_mask_mode(occ)
@@ -1335,11 +1341,11 @@ __kernel void lg_direct_far8(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE co
         const float8 sv = vload8(0, seen);
         value = select(value, (float8)(0.0f), sv != 1.0f);
         bound = select(bound, (float8)(0.0f), sv != 1.0f);
-        cut |= (sv == 2.0f) & ~(~in_band | (dx * lum->facing.x + dy * lum->facing.y + dz * lum->facing.z < -reach));
+        cut |= (sv == 2.0f) & ~lg_skipped8(lum, in_band, dx, dy, dz, reach);
       }
 #endif
       const int8 near = r2 <= near_r2;
-      const int8 skip = ~in_band | (dx * lum->facing.x + dy * lum->facing.y + dz * lum->facing.z < -reach);
+      const int8 skip = lg_skipped8(lum, in_band, dx, dy, dz, reach);
       e += select(select(lum->position.w * value, (float8)(0.0f), near), (float8)(0.0f), skip);
       err += select(select(lum->position.w * bound, (float8)(INFINITY), near), (float8)(0.0f), skip);
     }
@@ -1394,6 +1400,23 @@ __kernel void lg_refine_select(LG_FACE_SPACE const lg_face* faces, __global cons
   }
 #endif
   if (bound_lux[t] > tol) list[atomic_inc(count)] = t;
+}
+
+/* Whether entry `lum` sends nothing to the cell (corner c, edges eu and ev): a part that faces
+ * away from all of it, or a table whose measured gamma range misses all of it. */
+inline bool lg_sends_nothing(LG_LUM_SPACE const lg_luminaire* lum, const lg_lid L, float3 c, float3 eu, float3 ev) {
+  const float3 centre = c + 0.5f * (eu + ev);
+  return lg_faces_away(lum, centre, 0.5f * (length(eu) + length(ev))) || lg_outside_lit_range(lum, L, c, eu, ev);
+}
+
+/* Where a cut cell would need no refinement in full light (no near field holds it, the far
+ * rule's bound `bound` within its share `budget`) and the source emits the same way to every
+ * side (a point or a flat opening: the share of a box's or a cylinder's part turns where any
+ * part's plane passes), the light on its lit part comes from a quadratic model of E
+ * (lg_lit_part_integral's smooth path); elsewhere from the adaptive mean of every lit part. */
+inline bool lg_smooth_lit_part(LG_LUM_SPACE const lg_luminaire* lum, float3 centre, float s, float bound, float budget) {
+  const float3 dc = centre - lum->position.xyz;
+  return lum->share == LG_SHARE_ALL && !lg_is_near_of(lum, s, dot(dc, dc)) && !(bound > budget);
 }
 
 /* Recomputes the listed texels: for every luminaire, the sub-cell integral when its near field
@@ -1462,9 +1485,7 @@ __kernel void lg_direct_refine(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE 
                                                    F.dv, false, &screen, &split, &modelled);
         e -= w * far_value;
         if (seen == 0) continue;
-        const float3 dc = centre - lums[k].position.xyz;
-        const bool smooth = lums[k].share == LG_SHARE_ALL && modelled && !lg_is_near_of(&lums[k], s, dot(dc, dc)) &&
-                            !(w * screen > tol);
+        const bool smooth = modelled && lg_smooth_lit_part(&lums[k], centre, s, w * screen, tol);
         float on_area;
         const float lit = lg_lit_part_integral(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, F, corner, false,
                                                LG_CURV_TOL * fabs(far_value), &on_area, mask, smooth, far_value,
@@ -1479,14 +1500,12 @@ __kernel void lg_direct_refine(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE 
   /* The far values and bounds of the first LG_REFINE_CACHE luminaires are kept for the second
    * pass; beyond that they are computed again. */
   float cached_value[LG_REFINE_CACHE], cached_screen[LG_REFINE_CACHE];
-  const float reach = 0.5f * (F.du + F.dv);
   const float3 eu = F.du * u, ev = F.dv * v;
   float root_sum = 0.0f;
   for (int b = 0; b < luminaire_count; b += lums[b].block) {
     if (!lg_in_band(&lums[b], centre)) continue;
     for (int k = b; k < b + lums[b].block; ++k) {
-      if (lg_faces_away(&lums[k], centre, reach) || lg_outside_lit_range(&lums[k], lids[lums[k].lid], corner, eu, ev))
-        continue;
+      if (lg_sends_nothing(&lums[k], lids[lums[k].lid], corner, eu, ev)) continue;
       float screen;
       float4 split;
       bool modelled;
@@ -1500,8 +1519,7 @@ __kernel void lg_direct_refine(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE 
   for (int b = 0; b < luminaire_count; b += lums[b].block) {
     if (!lg_in_band(&lums[b], centre)) continue;
     for (int k = b; k < b + lums[b].block; ++k) {
-      if (lg_faces_away(&lums[k], centre, reach) || lg_outside_lit_range(&lums[k], lids[lums[k].lid], corner, eu, ev))
-        continue;
+      if (lg_sends_nothing(&lums[k], lids[lums[k].lid], corner, eu, ev)) continue;
       const lg_lid L = lids[lums[k].lid];
       const float w = lums[k].position.w;
       float far_value, screen;
@@ -1526,14 +1544,7 @@ __kernel void lg_direct_refine(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE 
           /* The mean over the cell's part on the face of the light that reaches it. */
           const float part_tol = w > 0.0f ? fmax(share, LG_CURV_TOL * fabs(far_value) * w) / w : 0.0f;
           float on_area;
-          /* Where the cell would need no refinement in full light (no near field, the far rule's
-           * bound within its share) and the source emits the same way to every side (a point or
-           * a flat opening: the share of a box's or a cylinder's part turns where any part's
-           * plane passes), the light on its lit part comes from a quadratic model of E;
-           * elsewhere from the adaptive mean of every lit part. */
-          const float3 dc = centre - lums[k].position.xyz;
-          const bool smooth = lums[k].share == LG_SHARE_ALL && !lg_is_near_of(&lums[k], s, dot(dc, dc)) &&
-                              !(w * screen > share);
+          const bool smooth = lg_smooth_lit_part(&lums[k], centre, s, w * screen, share);
           const float lit = lg_lit_part_integral(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, F, corner, part, part_tol,
                                                  &on_area, mask, smooth, far_value, LG_OCC_TESTS);
           /* A partial cell's part as the subdivision saw it: the mean of a smooth E over it
