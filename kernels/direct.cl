@@ -1295,11 +1295,9 @@ __kernel void lg_direct_far8(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE co
         value *= share;
         bound = select(bound * share, (float8)(0.0f), share <= 0.0f);
       }
+      const int8 skip = lg_skipped8(lum, in_band, dx, dy, dz, reach);
 #ifdef LG_OCCLUSION
-      {
-        const int8 away = lg_skipped8(lum, in_band, dx, dy, dz, reach);
-        e_all += select(select(lum->position.w * value, (float8)(0.0f), r2 <= near_r2), (float8)(0.0f), away);
-      }
+      e_all += select(select(lum->position.w * value, (float8)(0.0f), r2 <= near_r2), (float8)(0.0f), skip);
       const ulong group_mask = occluded && lg_mask_mode(occ)
                                    ? lg_candidates(gc, lum->position.xyz, grho, occ, boxes, walls) &
                                          ~lg_own_box(F, F.origin.xyz, lum->position.xyz)
@@ -1341,11 +1339,10 @@ __kernel void lg_direct_far8(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE co
         const float8 sv = vload8(0, seen);
         value = select(value, (float8)(0.0f), sv != 1.0f);
         bound = select(bound, (float8)(0.0f), sv != 1.0f);
-        cut |= (sv == 2.0f) & ~lg_skipped8(lum, in_band, dx, dy, dz, reach);
+        cut |= (sv == 2.0f) & ~skip;
       }
 #endif
       const int8 near = r2 <= near_r2;
-      const int8 skip = lg_skipped8(lum, in_band, dx, dy, dz, reach);
       e += select(select(lum->position.w * value, (float8)(0.0f), near), (float8)(0.0f), skip);
       err += select(select(lum->position.w * bound, (float8)(INFINITY), near), (float8)(0.0f), skip);
     }

@@ -207,7 +207,7 @@ LG_INLINE bool lg_in_band(LG_LUM_SPACE const lg_luminaire* lum, float3 p) {
  * and so does their hull. 0.01 degree to spare for float rounding. */
 LG_INLINE bool lg_outside_lit_range(LG_LUM_SPACE const lg_luminaire* lum, const lg_lid L, float3 c, float3 eu, float3 ev) {
   const float3 centre = c + 0.5f * (eu + ev);
-  const float r = 0.5f * length(eu + ev) > 0.5f * length(eu - ev) ? 0.5f * length(eu + ev) : 0.5f * length(eu - ev);
+  const float r = 0.5f * length(eu + ev); /* a cell's edges are orthogonal: both diagonals alike */
   const float3 d = lg_to_local(lum, centre);
   const float dist = length(d);
   float az, gamma;

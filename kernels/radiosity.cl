@@ -277,6 +277,20 @@ __kernel void lg_rad_gather_operator(__global const lg_rad_point* points, const 
   const lg_occlusion occ, __global const lg_box *boxes, __global const lg_wall *walls, __global const int *cell_start, \
       __global const int *cell_items
 
+/* The Gauss-Legendre rule on [0, 1] that the exchange with occlusion integrates a receiver with:
+ * 2 x 2 points, or 4 x 4 when the two rectangles lie within 1.5 sizes of each other. */
+__constant float lg_gl01_x2[2] = {0.2113248654f, 0.7886751346f};
+__constant float lg_gl01_w2[2] = {0.5f, 0.5f};
+__constant float lg_gl01_x4[4] = {0.0694318442f, 0.3300094782f, 0.6699905218f, 0.9305681558f};
+__constant float lg_gl01_w4[4] = {0.1739274226f, 0.3260725774f, 0.3260725774f, 0.1739274226f};
+inline float lg_gl01_x(int m, int i) { return m == 4 ? lg_gl01_x4[i] : lg_gl01_x2[i]; }
+inline float lg_gl01_w(int m, int i) { return m == 4 ? lg_gl01_w4[i] : lg_gl01_w2[i]; }
+inline int lg_gl01_points(const lg_any_patch r, const lg_any_patch s) {
+  const float3 d = (s.corner.xyz + 0.5f * (s.u.xyz + s.v.xyz)) - (r.corner.xyz + 0.5f * (r.u.xyz + r.v.xyz));
+  const float size = fmax(fmax(length(r.u.xyz), length(r.v.xyz)), fmax(length(s.u.xyz), length(s.v.xyz)));
+  return dot(d, d) < 2.25f * size * size ? 4 : 2;
+}
+
 /* F from the point p (normal n) to the rectangle of q, unoccluded (Lambert's formula, clipped to
  * the half-space in front of p); 0 for a point in the patch's own plane (the working plane level
  * with a desk top sees none of it: Lambert's formula would count the whole hemisphere for a
@@ -309,19 +323,12 @@ __kernel void lg_rad_exchange_any(__global const lg_any_patch* P, const int n, L
   const float3 d = cb - ca;
   float value = 0.0f;
   if (dot(d, a.normal.xyz) > 1e-6f && -dot(d, b.normal.xyz) > 1e-6f) {
-    const float size = fmax(fmax(length(a.u.xyz), length(a.v.xyz)), fmax(length(b.u.xyz), length(b.v.xyz)));
-    const bool near = dot(d, d) < 2.25f * size * size;
-    const float x2[2] = {0.2113248654f, 0.7886751346f};
-    const float w2[2] = {0.5f, 0.5f};
-    const float x4[4] = {0.0694318442f, 0.3300094782f, 0.6699905218f, 0.9305681558f};
-    const float w4[4] = {0.1739274226f, 0.3260725774f, 0.3260725774f, 0.1739274226f};
-    const int m = near ? 4 : 2;
+    const int m = lg_gl01_points(a, b);
     float sum = 0.0f;
     for (int s = 0; s < m; ++s)
       for (int t = 0; t < m; ++t) {
-        const float xs = near ? x4[s] : x2[s], xt = near ? x4[t] : x2[t];
-        const float w = (near ? w4[s] : w2[s]) * (near ? w4[t] : w2[t]);
-        const float3 x = a.corner.xyz + xs * a.u.xyz + xt * a.v.xyz;
+        const float w = lg_gl01_w(m, s) * lg_gl01_w(m, t);
+        const float3 x = a.corner.xyz + lg_gl01_x(m, s) * a.u.xyz + lg_gl01_x(m, t) * a.v.xyz;
         sum += w * lg_any_point_to_patch(x, a.normal.xyz, b, occ, boxes, walls, cell_start, cell_items);
       }
     value = sum * a.corner.w; /* corner.w: the area of i's part on its face */
@@ -408,20 +415,13 @@ __kernel void lg_hr_links(__global const lg_any_patch* N, __global const int2* l
     const float f = r.normal.w == (float)LG_SENSOR_CYLINDRICAL ? lg_any_cylinder(r.corner.xyz, s) : lg_any_lambert(r.corner.xyz, n, s);
     if (f > 0.0f) value = f * lg_hr_visible(r.corner.xyz, s, 0, 4, occ, boxes, walls, cell_start, cell_items);
   } else {
-    const float3 cr = r.corner.xyz + 0.5f * (r.u.xyz + r.v.xyz), cs = s.corner.xyz + 0.5f * (s.u.xyz + s.v.xyz);
-    const float size = fmax(fmax(length(r.u.xyz), length(r.v.xyz)), fmax(length(s.u.xyz), length(s.v.xyz)));
-    const bool near = dot(cs - cr, cs - cr) < 2.25f * size * size;
-    const float x2[2] = {0.2113248654f, 0.7886751346f};
-    const float w2[2] = {0.5f, 0.5f};
-    const float x4[4] = {0.0694318442f, 0.3300094782f, 0.6699905218f, 0.9305681558f};
-    const float w4[4] = {0.1739274226f, 0.3260725774f, 0.3260725774f, 0.1739274226f};
-    const int m = near ? 4 : 2;
+    const int m = lg_gl01_points(r, s);
     for (int a = 0; a < m; ++a)
       for (int b = 0; b < m; ++b) {
-        const float3 x = r.corner.xyz + (near ? x4[a] : x2[a]) * r.u.xyz + (near ? x4[b] : x2[b]) * r.v.xyz;
+        const float3 x = r.corner.xyz + lg_gl01_x(m, a) * r.u.xyz + lg_gl01_x(m, b) * r.v.xyz;
         const float f = lg_any_lambert(x, n, s);
         if (f <= 0.0f) continue;
-        value += (near ? w4[a] * w4[b] : w2[a] * w2[b]) * f * lg_hr_visible(x, s, a * m + b, 1, occ, boxes, walls, cell_start, cell_items);
+        value += lg_gl01_w(m, a) * lg_gl01_w(m, b) * f * lg_hr_visible(x, s, a * m + b, 1, occ, boxes, walls, cell_start, cell_items);
       }
   }
   F[k] = value * s.v.w;

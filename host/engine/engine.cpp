@@ -45,13 +45,20 @@ void check_gather_budget(const Scene& scene, long long patches) {
                    " in radiosity mode; use fewer sensors or areas, fixed view azimuths, or a larger /patch_size");
 }
 
+// The smallest patch size from the scene's that gives at most `limit` patches (in 1 % steps, up
+// to the largest patch size allowed).
+double smallest_fitting_patch(double from, long long limit, const std::function<long long(double)>& count) {
+  double p = from;
+  while (count(p) > limit && p < 2.0) p *= 1.01;
+  return p;
+}
+
 // The dense exchange's matrices grow with the square of the patch count: refuse, before
 // anything is allocated, a patch size that would not fit when the scene asks for the dense
 // exchange (the message suggests the smallest patch size that does, and the hierarchy).
 [[noreturn]] void refuse_dense(const Scene& scene, long long n, const std::function<long long(double)>& count,
                                const char* where_faces) {
-  double suggestion = scene.patch_size;
-  while (count(suggestion) > detail::k_max_radiosity_patches && suggestion < 2.0) suggestion *= 1.01;
+  const double suggestion = smallest_fitting_patch(scene.patch_size, detail::k_max_radiosity_patches, count);
   char given[32], buf[32];
   std::snprintf(given, sizeof given, "%g", scene.patch_size);
   std::snprintf(buf, sizeof buf, "%.3g", suggestion);
@@ -63,7 +70,7 @@ void check_gather_budget(const Scene& scene, long long patches) {
 
 // The patches of the radiosity mode, and which exchange computes them: the dense one up to
 // k_max_radiosity_patches (and where the options ask for it), the hierarchical one beyond.
-// Every budget is checked here, before anything is allocated.
+// Every budget is checked here, before anything is allocated. The scene is validated.
 bool hierarchical_exchange(const Scene& scene, const EngineOptions& options) {
   const std::vector<SceneFace> faces = scene_faces(scene);
   Scene probe = scene;
@@ -88,8 +95,7 @@ bool hierarchical_exchange(const Scene& scene, const EngineOptions& options) {
   }
   const long long n = any_count(scene.patch_size);
   if (n > detail::k_max_hierarchical_patches) {
-    double suggestion = scene.patch_size;
-    while (any_count(suggestion) > detail::k_max_hierarchical_patches && suggestion < 2.0) suggestion *= 1.01;
+    const double suggestion = smallest_fitting_patch(scene.patch_size, detail::k_max_hierarchical_patches, any_count);
     char given[32], buf[96];
     std::snprintf(given, sizeof given, "%g", scene.patch_size);
     const long texels = std::max(1L, std::lround(suggestion / scene.texel_size));
@@ -116,8 +122,14 @@ Scene validated(Scene scene, const EngineOptions& options) {
   if (!scene.is_empty_box() && mode == IndirectMode::basic)
     throw InputError(scene.name + ": /indirect: --indirect basic: the CIE Basic Method assumes an empty rectangular "
                                   "room; a room with an outline or obstacles is computed in radiosity mode");
-  if (mode == IndirectMode::radiosity || (mode && !scene.is_empty_box())) hierarchical_exchange(scene, options);
   return scene;
+}
+
+// Whether the engine takes the hierarchical exchange (any radiosity mode checks its budgets
+// here, before the device is opened).
+bool takes_hierarchy(const Scene& scene, const EngineOptions& options) {
+  const std::optional<IndirectMode> mode = effective_mode(scene, options);
+  return mode && (mode == IndirectMode::radiosity || !scene.is_empty_box()) && hierarchical_exchange(scene, options);
 }
 
 }  // namespace
@@ -125,6 +137,10 @@ Scene validated(Scene scene, const EngineOptions& options) {
 struct Engine::Impl {
   Scene scene;
   EngineOptions options;
+  // The radiosity mode's hierarchical exchange (decided, and its budgets checked, before the
+  // device is opened). A box room that takes it is computed like a room of any shape (its
+  // seven faces are scene_faces(), the same grids).
+  bool hierarchy = false;
   detail::ClRuntime runtime;
   std::array<FaceGrid, k_face_count> grids;
   // A room with an outline or obstacles: its faces, their grids and, per face, the cells'
@@ -133,8 +149,7 @@ struct Engine::Impl {
   std::vector<SceneFace> general_faces;
   std::vector<FaceGrid> general_grids;
   std::vector<std::vector<CellPart>> general_parts;
-  std::unique_ptr<detail::AnyRadiosity> any_radiosity;  // radiosity in such a room: dense exchange,
-  std::unique_ptr<detail::HierarchicalRadiosity> hier_radiosity;  // or hierarchical (also a large box)
+  std::unique_ptr<detail::AnyExchange> any_radiosity;  // radiosity in such a room (or a box on the hierarchy)
   detail::WallBands bands;
   std::vector<const Photometry*> distributions;  // unique, atlas order
   std::vector<int> luminaire_lid;                // per luminaire
@@ -165,14 +180,11 @@ struct Engine::Impl {
   // compares against this, not against the current scene.
   std::string geometry_key;
 
-  Impl(Scene s, const EngineOptions& o) : scene(validated(std::move(s), o)), options(o), runtime(o.device) {
+  Impl(Scene s, const EngineOptions& o)
+      : scene(validated(std::move(s), o)), options(o), hierarchy(takes_hierarchy(scene, o)), runtime(o.device) {
     geometry_key = scene_geometry_key(scene);
     bands = {scene.workplane_height, scene.effective_luminaire_plane_height()};
-    // A box room whose radiosity takes the hierarchical exchange is computed like a room of
-    // any shape (its seven faces are scene_faces(), the same grids).
     const std::optional<IndirectMode> mode = effective_mode(scene, options);
-    const bool hierarchy = mode && (mode == IndirectMode::radiosity || !scene.is_empty_box()) &&
-                           hierarchical_exchange(scene, options);
     general = !scene.is_empty_box() || hierarchy;
     checks = std::make_unique<detail::DesignChecks>(scene);
     probes = scene.sensors;
@@ -226,8 +238,8 @@ struct Engine::Impl {
       }
       detail::OccludedGeometry geometry = detail::make_occluded_geometry(scene, general_faces, general_parts);
       if (hierarchy)
-        hier_radiosity = std::make_unique<detail::HierarchicalRadiosity>(runtime, scene, general_faces, general_parts,
-                                                                         geometry.occluders, &probes, scene.radiosity_tolerance);
+        any_radiosity = std::make_unique<detail::HierarchicalRadiosity>(runtime, scene, general_faces, general_parts,
+                                                                        geometry.occluders, &probes, scene.radiosity_tolerance);
       else if (mode)
         any_radiosity = std::make_unique<detail::AnyRadiosity>(runtime, scene, general_faces, general_parts,
                                                                geometry.occluders, true, &probes);
@@ -379,14 +391,13 @@ struct Engine::Impl {
   Results compute_general() {
     const auto t0 = Clock::now();
     Results res;
-    const bool radiosity = any_radiosity || hier_radiosity;
+    const bool radiosity = any_radiosity != nullptr;
     res.indirect_mode = radiosity ? "radiosity" : "none";
     fill_header(res);
     run_direct();
     const double mf = scene.maintenance_factor;
     detail::AnyRadiosityRun rad;
-    if (any_radiosity) any_radiosity->run(last_run.direct_lux, rad);
-    if (hier_radiosity) hier_radiosity->run(last_run.direct_lux, rad);
+    if (radiosity) any_radiosity->run(last_run.direct_lux, rad);
     std::size_t first = 0;
     // Every obstacle, in scene order, with the faces it kept (none when all lie flat against others).
     for (const Obstacle& o : scene.obstacles) res.obstacles.push_back({o.name, {}});
@@ -476,15 +487,15 @@ struct Engine::Impl {
     fill_sensors(res, sensor_indirect);
     res.solver = SolverReport{};
     if (radiosity) {
-      res.solver.method = hier_radiosity ? "radiosity-bicgstab" : "radiosity-pcg";
+      res.solver.method = any_radiosity->method();
       res.solver.iterations = rad.solve.iterations;
       res.solver.relative_residual = rad.solve.relative_residual;
       res.solver.tolerance = detail::k_radiosity_solve_tolerance;
       res.solver.converged = rad.solve.relative_residual <= detail::k_radiosity_solve_tolerance;
-      res.solver.patches = hier_radiosity ? hier_radiosity->patch_count() : any_radiosity->patch_count();
-      res.solver.exchange = hier_radiosity ? "hierarchical" : "dense";
+      res.solver.patches = any_radiosity->patch_count();
+      res.solver.exchange = any_radiosity->exchange_name();
       res.solver.links = rad.links;
-      res.solver.radiosity_tolerance = hier_radiosity ? scene.radiosity_tolerance : 0.0;
+      res.solver.radiosity_tolerance = any_radiosity->tolerance();
     }
     res.warnings = runtime.warnings();
     if (radiosity && !res.solver.converged)
@@ -635,7 +646,7 @@ const Scene& Engine::scene() const { return impl_->scene; }
 std::string Engine::device_name() const { return impl_->runtime.display_name(); }
 std::string Engine::indirect_mode() const {
   if (impl_->indirect) return impl_->indirect->mode();
-  return impl_->any_radiosity || impl_->hier_radiosity ? "radiosity" : "none";
+  return impl_->any_radiosity ? "radiosity" : "none";
 }
 std::size_t Engine::texel_count() const { return impl_->direct->texel_count(); }
 KernelBuildInfo Engine::kernel_build() const {

@@ -1,5 +1,7 @@
 #include "host/indirect/form_factors.hpp"
 
+#include "host/scene/vec3.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -62,15 +64,6 @@ double perpendicular_primitive(double w, double y, double z) {
   const double r2 = w * w + d2;
   return 0.25 * x_log_y(w * w - d2, r2) + w * a_atan_b_over_a(std::sqrt(d2), w);
 }
-
-using Vec3 = std::array<double, 3>;
-
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
 
 // Both closed forms are a sum over the 16 corner combinations (i, j, k, l) of two rectangles
 // with alternating sign (-1)^(i+j+k+l) of a primitive function of the corner coordinates.

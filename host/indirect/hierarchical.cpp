@@ -14,6 +14,7 @@
 #include "host/cl/device_types.hpp"
 #include "host/direct/occlusion_device.hpp"
 #include "host/indirect/radiosity.hpp"
+#include "host/scene/vec3.hpp"
 
 namespace luxgrid::detail {
 namespace {
@@ -29,11 +30,6 @@ constexpr double k_visibility_split = 4.0;
 // Links evaluated per device launch: bounds the device buffers whatever the link count.
 constexpr std::size_t k_links_per_launch = 1u << 21;
 
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3 add(const Vec3& a, const Vec3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-Vec3 scale(const Vec3& a, double k) { return {a[0] * k, a[1] * k, a[2] * k}; }
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
 lg_float4 f4(const Vec3& v, double w = 0.0) { return to_float4(v[0], v[1], v[2], w); }
 
 }  // namespace
@@ -182,37 +178,38 @@ void HierarchicalRadiosity::refine(int r, int s, std::vector<std::int32_t>& out,
 HierarchicalRadiosity::HierarchicalRadiosity(ClRuntime& runtime, const Scene& scene, const std::vector<SceneFace>& faces,
                                              const std::vector<std::vector<CellPart>>& parts, const Occluders& occluders,
                                              const std::vector<Sensor>* points, double tolerance, long long link_budget)
-    : link_budget_(link_budget), layout_(make_any_patch_layout(scene, faces, parts, occluders, points ? *points : scene.sensors)) {
+    : link_budget_(link_budget), tolerance_(tolerance), layout_(make_any_patch_layout(scene, faces, parts, occluders, points ? *points : scene.sensors)) {
   const auto t0 = Clock::now();
   epsilon_ = k_link_error_per_tolerance * tolerance;
   occluders_ = &occluders;
 
   // The sources: a quadtree per face of the enclosure.
+  std::vector<std::vector<int>> of_face(layout_.faces.size());
+  for (std::size_t j = 0; j < layout_.patches.size(); ++j)
+    of_face[static_cast<std::size_t>(layout_.patches[j].face)].push_back(static_cast<int>(j));
   std::vector<int> roots;
   for (std::size_t f = 0; f < layout_.faces.size(); ++f) {
-    if (f == layout_.workplane_face) continue;
+    if (of_face[f].empty()) continue;  // the working plane, or a face with no patch
     int nbu = 0, nbv = 0;
-    for (const AnyPatch& p : layout_.patches)
-      if (static_cast<std::size_t>(p.face) == f) nbu = std::max(nbu, p.bu + 1), nbv = std::max(nbv, p.bv + 1);
-    if (nbu == 0) continue;
+    for (int j : of_face[f]) {
+      const AnyPatch& p = layout_.patches[static_cast<std::size_t>(j)];
+      nbu = std::max(nbu, p.bu + 1), nbv = std::max(nbv, p.bv + 1);
+    }
     std::vector<int> blocks(static_cast<std::size_t>(nbu) * static_cast<std::size_t>(nbv), -1);
-    for (std::size_t j = 0; j < layout_.patches.size(); ++j) {
-      const AnyPatch& p = layout_.patches[j];
-      if (static_cast<std::size_t>(p.face) == f)
-        blocks[static_cast<std::size_t>(p.bv) * static_cast<std::size_t>(nbu) + static_cast<std::size_t>(p.bu)] = static_cast<int>(j);
+    for (int j : of_face[f]) {
+      const AnyPatch& p = layout_.patches[static_cast<std::size_t>(j)];
+      blocks[static_cast<std::size_t>(p.bv) * static_cast<std::size_t>(nbu) + static_cast<std::size_t>(p.bu)] = j;
     }
     const int root = build_face(f, blocks, nbu, nbv, 0, nbu, 0, nbv, -1);
     if (root >= 0) roots.push_back(root);
   }
   source_nodes_ = nodes_.size();
   // The receivers: every patch (its leaf), then every point (working plane, sensors).
-  leaf_of_patch_.assign(layout_.patches.size(), -1);
+  receiver_node_.assign(layout_.patches.size(), -1);
   for (std::size_t i = 0; i < source_nodes_; ++i)
-    if (nodes_[i].patch >= 0) leaf_of_patch_[static_cast<std::size_t>(nodes_[i].patch)] = static_cast<int>(i);
-  receiver_node_ = leaf_of_patch_;
+    if (nodes_[i].patch >= 0) receiver_node_[static_cast<std::size_t>(nodes_[i].patch)] = static_cast<int>(i);
   for (std::size_t k = 0; k < layout_.positions.size(); ++k) {
     Node n;
-    n.point = static_cast<int>(k);
     const lg_float4& p = layout_.positions[k];
     const lg_float4& q = layout_.normals[k];
     n.centre = n.corner = {p.s[0], p.s[1], p.s[2]};
@@ -318,11 +315,9 @@ HierarchicalRadiosity::HierarchicalRadiosity(ClRuntime& runtime, const Scene& sc
     if (nodes_[i].parent >= 0) c[i] += c[static_cast<std::size_t>(nodes_[i].parent)];
   closure_.resize(layout_.patches.size());
   rho_.resize(layout_.patches.size());
-  closure_defect_ = 0.0;
   for (std::size_t p = 0; p < layout_.patches.size(); ++p) {
     rho_[p] = layout_.patches[p].rho;
-    closure_[p] = c[static_cast<std::size_t>(leaf_of_patch_[p])];
-    closure_defect_ = std::max(closure_defect_, std::fabs(closure_[p] - 1.0));
+    closure_[p] = c[static_cast<std::size_t>(receiver_node_[p])];  // a patch's receiver node is its leaf
   }
   setup_ms_ = ms_since(t0);
 }
@@ -337,8 +332,8 @@ void HierarchicalRadiosity::gather(std::size_t first, std::size_t last, const st
 }
 
 void HierarchicalRadiosity::pull(const std::vector<double>& B) {
-  // Leaves emit B / c; a node's radiosity is its children's area mean (children come after
-  // their parent, so a reverse sweep sees them first).
+  // A node's radiosity is its children's area mean (children come after their parent, so a
+  // reverse sweep sees them first).
   Bp_.resize(source_nodes_);
   for (std::size_t i = source_nodes_; i-- > 0;) {
     const Node& n = nodes_[i];

@@ -39,11 +39,11 @@ namespace luxgrid::detail {
 inline constexpr long long k_max_hierarchical_links = 120'000'000;
 /// Patches (leaves) the hierarchical exchange may hold.
 inline constexpr long long k_max_hierarchical_patches = 2'000'000;
-/// The refinement oracle's scale: a link is kept when F (size_r + size_s) / d is at most this
-/// times radiosity_tolerance (calibrated in docs/method.md against the dense exchange).
+/// The refinement oracle's scale: a link is kept when F size_s / d is at most this times
+/// radiosity_tolerance (calibrated in docs/method.md against the dense exchange).
 inline constexpr double k_link_error_per_tolerance = 0.04;
 
-class HierarchicalRadiosity {
+class HierarchicalRadiosity : public AnyExchange {
  public:
   /// As AnyRadiosity; `tolerance`: the scene's radiosity_tolerance. More links than
   /// `link_budget` throw InputError (at /radiosity_tolerance) before any is evaluated.
@@ -54,22 +54,21 @@ class HierarchicalRadiosity {
 
   /// One update from the flat direct texel values (initial lux, face order); the solve starts
   /// from the previous update's radiosities.
-  void run(const std::vector<float>& direct_lux, AnyRadiosityRun& out);
+  void run(const std::vector<float>& direct_lux, AnyRadiosityRun& out) override;
 
+  std::size_t patch_count() const override { return layout_.patches.size(); }
+  const char* exchange_name() const override { return "hierarchical"; }
+  const char* method() const override { return "radiosity-bicgstab"; }
+  double tolerance() const override { return tolerance_; }
   const AnyPatchLayout& layout() const { return layout_; }
-  std::size_t patch_count() const { return layout_.patches.size(); }
   std::size_t link_count() const { return src_.size(); }
-  std::size_t node_count() const { return nodes_.size(); }
   double setup_ms() const { return setup_ms_; }
-  /// Largest |c - 1| over the leaves before the closure correction.
-  double closure_defect() const { return closure_defect_; }
 
  private:
   struct Node {
     int child[4] = {-1, -1, -1, -1};
     int parent = -1;
     int patch = -1;         // a leaf of the enclosure: its patch
-    int point = -1;         // a receiver-only leaf: its point (working plane, then sensors)
     bool cylinder = false;  // a cylindrical sensor
     double area = 0.0;      // present area (0 for a point)
     double size = 0.0;      // the rectangle's diagonal (0 for a point)
@@ -84,7 +83,6 @@ class HierarchicalRadiosity {
                  int parent);
   void finish_node(int index, std::size_t face);
   void refine(int r, int s, std::vector<std::int32_t>& out, long long& budget) const;
-  long long link_budget_ = k_max_hierarchical_links;
   void gather(std::size_t first, std::size_t last, const std::vector<double>& Bp, std::vector<double>& H) const;
   void pull(const std::vector<double>& B);
   void gather_rows(std::size_t first, std::size_t last, std::vector<double>& H) const;
@@ -92,12 +90,13 @@ class HierarchicalRadiosity {
   void gather_points();
   double energy_factor(const std::vector<double>& B) const;
 
+  long long link_budget_ = k_max_hierarchical_links;  // before layout_: the constructor's order
+  double tolerance_ = 0.0;
   AnyPatchLayout layout_;
   const Occluders* occluders_ = nullptr;  // during construction only
   std::vector<Node> nodes_;               // the sources' trees, then one node per point
   std::size_t source_nodes_ = 0;          // nodes [0, source_nodes_) are the sources' trees
   std::vector<int> receiver_node_;        // per receiver (patches, then points): its node
-  std::vector<int> leaf_of_patch_;
   double epsilon_ = 0.0;
   // Links in rows by receiver (CSR; patches, then points): row i holds [start_[i], start_[i + 1]).
   std::vector<std::size_t> start_;
@@ -108,9 +107,7 @@ class HierarchicalRadiosity {
   std::vector<double> rho_;
   std::vector<double> warm_B_;
   std::vector<double> warm_H_;  // K warm_B_ for every receiver (patches, then points)
-  // Scratch of apply().
-  std::vector<double> Bp_, H_;
-  double closure_defect_ = 0.0;
+  std::vector<double> Bp_;      // the source nodes' radiosities (pull)
   double setup_ms_ = 0.0;
 };
 

@@ -85,7 +85,23 @@ struct AnyRadiosityRun {
   std::size_t links = 0;                    ///< hierarchical exchange: its links (0: dense)
 };
 
-class AnyRadiosity {
+/// The radiosity exchange of a room of any shape as the engine runs it: the dense one
+/// (AnyRadiosity) or the hierarchical one (HierarchicalRadiosity).
+class AnyExchange {
+ public:
+  virtual ~AnyExchange() = default;
+  /// One update from the flat direct texel values (initial lux, face order).
+  virtual void run(const std::vector<float>& direct_lux, AnyRadiosityRun& out) = 0;
+  virtual std::size_t patch_count() const = 0;
+  /// summary.json's `radiosity.exchange`: "dense" or "hierarchical".
+  virtual const char* exchange_name() const = 0;
+  /// The solver (SolverReport::method).
+  virtual const char* method() const = 0;
+  /// The radiosity_tolerance the exchange traded (0: exact at its patch size).
+  virtual double tolerance() const = 0;
+};
+
+class AnyRadiosity : public AnyExchange {
  public:
   /// `parts`: per face, each cell's part (cell_parts(); empty: every cell whole).
   /// `balance_closure` false keeps the exchange as the device computed it (tests of the raw
@@ -98,9 +114,12 @@ class AnyRadiosity {
 
   /// One update from the flat direct texel values (initial lux, face order).
   /// The solve starts from the previous update's radiosities.
-  void run(const std::vector<float>& direct_lux, AnyRadiosityRun& out);
+  void run(const std::vector<float>& direct_lux, AnyRadiosityRun& out) override;
 
-  std::size_t patch_count() const { return layout_.patches.size(); }
+  std::size_t patch_count() const override { return layout_.patches.size(); }
+  const char* exchange_name() const override { return "dense"; }
+  const char* method() const override { return "radiosity-pcg"; }
+  double tolerance() const override { return 0.0; }
   const std::vector<AnyPatch>& patches() const { return layout_.patches; }
   const std::vector<float>& exchange() const { return G_; }
   double raw_closure_defect() const { return raw_closure_defect_; }
