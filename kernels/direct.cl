@@ -474,74 +474,133 @@ LG_INLINE int lg_refine_count(float kink, float step, float tol) {
   return (int)clamp(ceil(n), 1.0f, (float)LG_MAX_REFINE);
 }
 
+/* One part of a cell in lg_adaptive_illuminance: its place (x0, y0 from the cell's corner,
+ * width, height), its far value and bounds, and what it may still spend. */
+typedef struct {
+  float4 rect;
+  float4 split;
+  float value, screen, allow;
+  int level, budget;
+  bool modelled;
+} lg_part;
+
+LG_INLINE lg_part lg_part_of(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, LG_LID_TABLE_PARAM, __global const float* angles,
+                             __global const int* luts, float3 corner, float3 u, float3 v, float3 n, float4 rect, int level,
+                             int budget) {
+  lg_part P;
+  P.rect = rect;
+  P.level = level;
+  P.budget = budget;
+  P.allow = 0.0f;
+  const float3 centre = corner + (rect.x + 0.5f * rect.z) * u + (rect.y + 0.5f * rect.w) * v;
+  P.value = lg_far_illuminance(lum, L, LG_LID_TABLE_ARGS, angles, luts, centre, u, v, n, rect.z, rect.w, true, &P.screen,
+                               &P.split, &P.modelled);
+  return P;
+}
+
+LG_INLINE bool lg_part_is_near(LG_LUM_SPACE const lg_luminaire* lum, float3 corner, float3 u, float3 v, float4 rect,
+                               float ratio2) {
+  const float3 d = corner + (rect.x + 0.5f * rect.z) * u + (rect.y + 0.5f * rect.w) * v - lum->position.xyz;
+  const float s = fmax(rect.z, rect.w);
+  return s * s >= ratio2 * dot(d, d);
+}
+
 /* Mean illuminance of one luminaire over the cell (without its candela scale), to within `tol`
- * (same unit) by adaptive quadrature: a part of the cell whose curvature bound exceeds tol is
- * halved along the axes that carry its bound (both when neither dominates) and each half
- * checked again, down to LG_REFINE_DEPTH halvings and at most LG_REFINE_BUDGET parts (each child
- * gets an equal share of its parent's). The error of the mean is the area-weighted
- * mean of the parts' errors, so each part only has to meet tol itself. A part in a source's
- * near field takes the near rule: n x n sub-parts by exact solid angle (n from its s / r), more
- * along an axis when its worst-case bound asks for them. Device copy of adaptive_value in
- * host/direct/direct_reference.cpp. */
-LG_INLINE float lg_adaptive_illuminance(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, LG_LID_TABLE_PARAM,
-                                        __global const float* angles, __global const int* luts, float3 corner, float3 u,
-                                        float3 v, float3 n, float du, float dv, float tol) {
-  float4 stack[LG_REFINE_STACK]; /* x0, y0 (offsets from the corner), width, height */
-  int depth[LG_REFINE_STACK], budget[LG_REFINE_STACK];
-  stack[0] = (float4)(0.0f, 0.0f, du, dv);
-  depth[0] = 0;
-  budget[0] = LG_REFINE_BUDGET;
+ * (same unit) by adaptive quadrature. The error of the mean is the area-weighted mean of the
+ * parts' errors, so the cell has an allowance tol x area (error times area) to share among its
+ * parts. A part whose bound exceeds what it may spend is halved along the axes that carry its
+ * bound (both when neither dominates); its children's far values and bounds are computed
+ * together, those within an equal share of the allowance stop there, and what they leave
+ * unspent goes to their siblings (so a source's pole, where the rule never holds, takes a few
+ * levels of small parts, not LG_REFINE_DEPTH). At most LG_REFINE_DEPTH halvings and
+ * LG_REFINE_BUDGET parts (each child gets an equal share of its parent's, so that a budget that
+ * runs out leaves the cell evenly refined). A part in a source's near field is halved along
+ * both axes; one very near takes the near rule: n x n sub-parts by exact solid angle (n from its
+ * s / r), more along an axis when its worst-case bound asks for them. Device copy of
+ * adaptive_value in host/direct/direct_reference.cpp. */
+LG_INLINE float lg_adaptive_part(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, LG_LID_TABLE_PARAM,
+                                 __global const float* angles, __global const int* luts, float3 corner, float3 u, float3 v,
+                                 float3 n, lg_part cell, float tol) {
+  const float ratio2 = LG_NEAR_FIELD_RATIO * LG_NEAR_FIELD_RATIO;
+  const float du = cell.rect.z, dv = cell.rect.w;
+  lg_part stack[LG_REFINE_STACK];
+  stack[0] = cell;
+  stack[0].allow = LG_REFINE_SPEND * tol * (du * dv);
   int top = 1;
   float sum = 0.0f; /* value times area */
   while (top > 0) {
-    --top;
-    const float4 p = stack[top];
-    const int level = depth[top];
-    const int parts = budget[top] - 1; /* what this part may spend on its children */
+    const lg_part P = stack[--top];
+    const float4 p = P.rect;
+    const float area = p.z * p.w;
     const float3 part_corner = corner + p.x * u + p.y * v;
-    const float3 centre = part_corner + (0.5f * p.z) * u + (0.5f * p.w) * v;
-    const float3 d = centre - lum->position.xyz;
+    const float3 d = part_corner + (0.5f * p.z) * u + (0.5f * p.w) * v - lum->position.xyz;
     const float r2 = dot(d, d);
     const float s = fmax(p.z, p.w);
-    float screen;
-    float4 split;
-    bool modelled;
-    const float value =
-        lg_far_illuminance(lum, L, LG_LID_TABLE_ARGS, angles, luts, centre, u, v, n, p.z, p.w, true, &screen, &split, &modelled);
-    const bool near = lg_is_near(s, r2);
+    const bool near = s * s >= ratio2 * r2;
+    const int parts = P.budget - 1; /* what this part may spend on its children */
     /* A near part is halved along both axes (its children are smaller than the near field). */
-    const float along_u = split.x + split.z, along_v = split.y + split.w;
+    const float along_u = P.split.x + P.split.z, along_v = P.split.y + P.split.w;
     const int cut_u = near || along_u >= 0.3f * along_v ? 2 : 1;
     const int cut_v = near || along_v >= 0.3f * along_u ? 2 : 1;
-    const bool exhausted = level >= LG_REFINE_DEPTH || parts < cut_u * cut_v;
+    const bool exhausted = P.level >= LG_REFINE_DEPTH || parts < cut_u * cut_v;
     /* Very near a source (s / r >= 4 LG_NEAR_FIELD_RATIO) halving would take many levels to
      * leave the near field: the part takes the near rule, with more sub-parts where its curvature
      * asks for them (lg_refine_count, at most LG_MAX_REFINE per axis). */
-    if (near && (s * s >= (16.0f * LG_NEAR_FIELD_RATIO * LG_NEAR_FIELD_RATIO) * r2 || exhausted)) {
+    if (near && (s * s >= (16.0f * ratio2) * r2 || exhausted)) {
+      const float part_tol = 0.5f * P.allow / area;
       const int n_geo = min((int)ceil(LG_SUBCELLS_PER_RATIO * s * rsqrt(r2)), LG_MAX_SUBCELLS);
-      const int n_u = max(lg_refine_count(split.x, split.z, 0.5f * tol), n_geo);
-      const int n_v = max(lg_refine_count(split.y, split.w, 0.5f * tol), n_geo);
-      sum += lg_subcell_illuminance(lum, L, LG_LID_TABLE_ARGS, angles, luts, part_corner, u, v, n, p.z, p.w, n_u, n_v) *
-             (p.z * p.w);
+      const int n_u = max(lg_refine_count(P.split.x, P.split.z, part_tol), n_geo);
+      const int n_v = max(lg_refine_count(P.split.y, P.split.w, part_tol), n_geo);
+      sum += lg_subcell_illuminance(lum, L, LG_LID_TABLE_ARGS, angles, luts, part_corner, u, v, n, p.z, p.w, n_u, n_v) * area;
       continue;
     }
-    if (!near && (!(screen > tol) || exhausted)) {
-      sum += value * (p.z * p.w);
+    if (!near && (!(P.screen * area > P.allow) || exhausted)) {
+      sum += P.value * area;
       continue;
     }
-    /* Each child gets an equal share of what is left, so that a budget that runs out leaves
-     * the cell evenly refined. */
+    /* The children, with an equal share of the allowance each at first. */
     const float w = p.z / (float)cut_u, h = p.w / (float)cut_v;
-    for (int j = 0; j < cut_v; ++j) {
-      for (int i = 0; i < cut_u; ++i) {
-        stack[top] = (float4)(p.x + (float)i * w, p.y + (float)j * h, w, h);
-        depth[top] = level + 1;
-        budget[top] = parts / (cut_u * cut_v);
-        ++top;
+    const int m = cut_u * cut_v;
+    lg_part child[4];
+    bool open[4];
+    for (int j = 0; j < cut_v; ++j)
+      for (int i = 0; i < cut_u; ++i)
+        child[j * cut_u + i] = lg_part_of(lum, L, LG_LID_TABLE_ARGS, angles, luts, corner, u, v, n,
+                                          (float4)(p.x + (float)i * w, p.y + (float)j * h, w, h), P.level + 1, parts / m);
+    /* Those that meet an equal share stop; twice, each time sharing out what was left. */
+    float left = P.allow;
+    int open_count = m;
+    for (int k = 0; k < m; ++k) open[k] = true;
+    for (int round = 0; round < 2 && open_count > 0; ++round) {
+      const float share = left / (float)open_count;
+      for (int k = 0; k < m; ++k) {
+        if (!open[k] || lg_part_is_near(lum, corner, u, v, child[k].rect, ratio2)) continue;
+        const float cost = child[k].screen * (w * h);
+        if (cost <= share) {
+          sum += child[k].value * (w * h);
+          left -= cost;
+          open[k] = false;
+          --open_count;
+        }
       }
+    }
+    const float share = open_count > 0 ? left / (float)open_count : 0.0f;
+    for (int k = 0; k < m; ++k) {
+      if (!open[k]) continue;
+      child[k].allow = share;
+      stack[top++] = child[k];
     }
   }
   return sum / (du * dv);
+}
+
+/* The same for a cell whose far value is not yet known: `corner` and sides du, dv. */
+LG_INLINE float lg_adaptive_illuminance(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, LG_LID_TABLE_PARAM,
+                                        __global const float* angles, __global const int* luts, float3 corner, float3 u,
+                                        float3 v, float3 n, float du, float dv, float tol) {
+  const lg_part cell = lg_part_of(lum, L, LG_LID_TABLE_ARGS, angles, luts, corner, u, v, n, (float4)(0.0f, 0.0f, du, dv), 0,
+                                  LG_REFINE_BUDGET);
+  return lg_adaptive_part(lum, L, LG_LID_TABLE_ARGS, angles, luts, corner, u, v, n, cell, tol);
 }
 
 #ifdef LG_OCCLUSION
@@ -1496,20 +1555,18 @@ __kernel void lg_direct_refine(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE 
 #endif
   /* The far values and bounds of the first LG_REFINE_CACHE luminaires are kept for the second
    * pass; beyond that they are computed again. */
-  float cached_value[LG_REFINE_CACHE], cached_screen[LG_REFINE_CACHE];
+  lg_part cached[LG_REFINE_CACHE];
   const float3 eu = F.du * u, ev = F.dv * v;
+  const float4 whole = (float4)(0.0f, 0.0f, F.du, F.dv);
   float root_sum = 0.0f;
   for (int b = 0; b < luminaire_count; b += lums[b].block) {
     if (!lg_in_band(&lums[b], centre)) continue;
     for (int k = b; k < b + lums[b].block; ++k) {
       if (lg_sends_nothing(&lums[k], lids[lums[k].lid], corner, eu, ev)) continue;
-      float screen;
-      float4 split;
-      bool modelled;
-      const float value = lg_far_illuminance(&lums[k], lids[lums[k].lid], LG_LID_TABLE_ARGS, angles, luts, centre, u, v, n,
-                                             F.du, F.dv, false, &screen, &split, &modelled);
-      if (k < LG_REFINE_CACHE) cached_value[k] = value, cached_screen[k] = screen;
-      root_sum += sqrt(lums[k].position.w * screen);
+      const lg_part cell = lg_part_of(&lums[k], lids[lums[k].lid], LG_LID_TABLE_ARGS, angles, luts, corner, u, v, n, whole, 0,
+                                      LG_REFINE_BUDGET);
+      if (k < LG_REFINE_CACHE) cached[k] = cell;
+      root_sum += sqrt(lums[k].position.w * cell.screen);
     }
   }
   float e = 0.0f;
@@ -1519,16 +1576,10 @@ __kernel void lg_direct_refine(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE 
       if (lg_sends_nothing(&lums[k], lids[lums[k].lid], corner, eu, ev)) continue;
       const lg_lid L = lids[lums[k].lid];
       const float w = lums[k].position.w;
-      float far_value, screen;
-      if (k < LG_REFINE_CACHE) {
-        far_value = cached_value[k];
-        screen = cached_screen[k];
-      } else {
-        float4 split;
-        bool modelled;
-        far_value = lg_far_illuminance(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, centre, u, v, n, F.du, F.dv, false,
-                                       &screen, &split, &modelled);
-      }
+      const lg_part cell = k < LG_REFINE_CACHE ? cached[k]
+                                               : lg_part_of(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, corner, u, v, n, whole,
+                                                            0, LG_REFINE_BUDGET);
+      const float far_value = cell.value, screen = cell.screen;
       const float share = root_sum > 0.0f ? tol * sqrt(w * screen) / root_sum : 0.0f;
 #ifdef LG_OCCLUSION
       {
@@ -1555,9 +1606,9 @@ __kernel void lg_direct_refine(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE 
       const float3 d = centre - lums[k].position.xyz;
       /* Only where this luminaire's own bound exceeds its share, or its near field holds the cell. */
       const bool refine = lg_is_near_of(&lums[k], s, dot(d, d)) || w * screen > share;
-      const float value = refine ? lg_adaptive_illuminance(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, corner, u, v, n,
-                                                           F.du, F.dv, w > 0.0f ? share / w : 0.0f)
-                                 : far_value;
+      const float value =
+          refine ? lg_adaptive_part(&lums[k], L, LG_LID_TABLE_ARGS, angles, luts, corner, u, v, n, cell, w > 0.0f ? share / w : 0.0f)
+                 : far_value;
       e += w * value;
     }
   }

@@ -73,6 +73,11 @@ typedef cl_int lg_int;
 #define LG_REFINE_STACK 32
 #define LG_REFINE_BUDGET 4096
 #define LG_REFINE_CACHE 16 /* luminaires whose far values lg_direct_refine keeps */
+/* The share of a cell's tolerance that lg_adaptive_illuminance spends by its bounds: the parts
+ * share it, what one leaves unspent goes to its siblings, and the rest is a reserve for float
+ * arithmetic and for the bounds' own approximations (a tilted 4-degree beam at 5 cm texels,
+ * tests/test_cell_mean_reference.cpp, reaches 1.16e-3 spending all of it, 8.9e-4 at 0.75). */
+#define LG_REFINE_SPEND 0.75f
 /* Layout of one distribution's tables in the angle buffer, from lg_lid.curv. Kink strengths
  * in gamma are in cd per degree; in C, in cd per degree of arc (the slope change per degree of
  * C divided by sin(gamma)), so that they stay finite at the poles. */
