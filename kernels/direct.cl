@@ -498,86 +498,104 @@ LG_INLINE lg_part lg_part_of(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, LG_
   return P;
 }
 
-LG_INLINE bool lg_part_is_near(LG_LUM_SPACE const lg_luminaire* lum, float3 corner, float3 u, float3 v, float4 rect,
-                               float ratio2) {
-  const float3 d = corner + (rect.x + 0.5f * rect.z) * u + (rect.y + 0.5f * rect.w) * v - lum->position.xyz;
-  const float s = fmax(rect.z, rect.w);
-  return s * s >= ratio2 * dot(d, d);
+/* The children of part P (returns how many): halved along the axes that carry its bound (both
+ * when neither dominates, and always both in a source's near field, whose children are smaller
+ * than it), each with an equal share of P's budget of parts. 0 when P may not be halved (at
+ * LG_REFINE_DEPTH halvings, or its budget spent). */
+LG_INLINE int lg_part_children(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, LG_LID_TABLE_PARAM,
+                               __global const float* angles, __global const int* luts, float3 corner, float3 u, float3 v,
+                               float3 n, const lg_part* P, bool near, lg_part* child) {
+  const float along_u = P->split.x + P->split.z, along_v = P->split.y + P->split.w;
+  const int cut_u = near || along_u >= 0.3f * along_v ? 2 : 1;
+  const int cut_v = near || along_v >= 0.3f * along_u ? 2 : 1;
+  const int m = cut_u * cut_v, parts = P->budget - 1;
+  if (P->level >= LG_REFINE_DEPTH || parts < m) return 0;
+  const float4 p = P->rect;
+  const float w = p.z / (float)cut_u, h = p.w / (float)cut_v;
+  for (int j = 0; j < cut_v; ++j)
+    for (int i = 0; i < cut_u; ++i)
+      child[j * cut_u + i] = lg_part_of(lum, L, LG_LID_TABLE_ARGS, angles, luts, corner, u, v, n,
+                                        (float4)(p.x + (float)i * w, p.y + (float)j * h, w, h), P->level + 1, parts / m);
+  return m;
+}
+
+/* The near rule over part P with tolerance tol per unit area: n x n sub-parts by exact solid
+ * angle (n from its s / r), more along an axis when its worst-case bound asks for them
+ * (lg_refine_count, at most LG_MAX_REFINE per axis). Returns value times area. */
+LG_INLINE float lg_part_near_rule(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, LG_LID_TABLE_PARAM,
+                                  __global const float* angles, __global const int* luts, float3 corner, float3 u, float3 v,
+                                  float3 n, const lg_part* P, float r2, float tol) {
+  const float4 p = P->rect;
+  const float s = fmax(p.z, p.w);
+  const int n_geo = min((int)ceil(LG_SUBCELLS_PER_RATIO * s * rsqrt(r2)), LG_MAX_SUBCELLS);
+  const int n_u = max(lg_refine_count(P->split.x, P->split.z, tol), n_geo);
+  const int n_v = max(lg_refine_count(P->split.y, P->split.w, tol), n_geo);
+  return lg_subcell_illuminance(lum, L, LG_LID_TABLE_ARGS, angles, luts, corner + p.x * u + p.y * v, u, v, n, p.z, p.w, n_u,
+                                n_v) *
+         (p.z * p.w);
+}
+
+/* Where part P stands against a source's near field: 0 far, 1 near (to be halved), 2 very near
+ * (s / r >= 4 LG_NEAR_FIELD_RATIO: halving would take many levels to leave the near field, so it
+ * takes the near rule). *r2 gets its squared distance. */
+LG_INLINE int lg_part_nearness(LG_LUM_SPACE const lg_luminaire* lum, float3 corner, float3 u, float3 v, const lg_part* P,
+                               float* r2) {
+  const float4 p = P->rect;
+  const float3 d = corner + (p.x + 0.5f * p.z) * u + (p.y + 0.5f * p.w) * v - lum->position.xyz;
+  *r2 = dot(d, d);
+  const float s = fmax(p.z, p.w), ratio2 = LG_NEAR_FIELD_RATIO * LG_NEAR_FIELD_RATIO;
+  return s * s >= 16.0f * ratio2 * *r2 ? 2 : s * s >= ratio2 * *r2 ? 1 : 0;
 }
 
 /* Mean illuminance of one luminaire over the cell (without its candela scale), to within `tol`
- * (same unit) by adaptive quadrature. The error of the mean is the area-weighted mean of the
- * parts' errors, so the cell has an allowance tol x area (error times area) to share among its
- * parts. A part whose bound exceeds what it may spend is halved along the axes that carry its
- * bound (both when neither dominates); its children's far values and bounds are computed
- * together, those within an equal share of the allowance stop there, and what they leave
- * unspent goes to their siblings (so a source's pole, where the rule never holds, takes a few
- * levels of small parts, not LG_REFINE_DEPTH). At most LG_REFINE_DEPTH halvings and
- * LG_REFINE_BUDGET parts (each child gets an equal share of its parent's, so that a budget that
- * runs out leaves the cell evenly refined). A part in a source's near field is halved along
- * both axes; one very near takes the near rule: n x n sub-parts by exact solid angle (n from its
- * s / r), more along an axis when its worst-case bound asks for them. Device copy of
- * adaptive_value in host/direct/direct_reference.cpp. */
+ * (same unit) by adaptive quadrature; `cell` is the whole cell's far value and bounds. The
+ * error of the mean is the area-weighted mean of the parts' errors, so the cell has an
+ * allowance, LG_REFINE_SPEND x tol x its area (error times area), for its parts' bounds times
+ * their areas. A part whose bound times its area exceeds what it may spend is halved
+ * (lg_part_children); its children's far values and bounds are computed together, those within
+ * an equal share of its allowance stop there, and what they leave unspent goes to their
+ * siblings (twice over), so that the children a kink crosses get what their quiet siblings do
+ * not need. A part in a source's near field is halved; one very near, or whose budget is spent,
+ * takes the near rule (lg_part_near_rule) with half its allowance per unit area. At most
+ * LG_REFINE_DEPTH halvings and LG_REFINE_BUDGET parts. Device copy of adaptive_value in
+ * host/direct/direct_reference.cpp. */
 LG_INLINE float lg_adaptive_part(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, LG_LID_TABLE_PARAM,
                                  __global const float* angles, __global const int* luts, float3 corner, float3 u, float3 v,
                                  float3 n, lg_part cell, float tol) {
-  const float ratio2 = LG_NEAR_FIELD_RATIO * LG_NEAR_FIELD_RATIO;
-  const float du = cell.rect.z, dv = cell.rect.w;
   lg_part stack[LG_REFINE_STACK];
   stack[0] = cell;
-  stack[0].allow = LG_REFINE_SPEND * tol * (du * dv);
+  stack[0].allow = LG_REFINE_SPEND * tol * (cell.rect.z * cell.rect.w);
   int top = 1;
-  float sum = 0.0f; /* value times area */
+  float sum = 0.0f;
   while (top > 0) {
     const lg_part P = stack[--top];
-    const float4 p = P.rect;
-    const float area = p.z * p.w;
-    const float3 part_corner = corner + p.x * u + p.y * v;
-    const float3 d = part_corner + (0.5f * p.z) * u + (0.5f * p.w) * v - lum->position.xyz;
-    const float r2 = dot(d, d);
-    const float s = fmax(p.z, p.w);
-    const bool near = s * s >= ratio2 * r2;
-    const int parts = P.budget - 1; /* what this part may spend on its children */
-    /* A near part is halved along both axes (its children are smaller than the near field). */
-    const float along_u = P.split.x + P.split.z, along_v = P.split.y + P.split.w;
-    const int cut_u = near || along_u >= 0.3f * along_v ? 2 : 1;
-    const int cut_v = near || along_v >= 0.3f * along_u ? 2 : 1;
-    const bool exhausted = P.level >= LG_REFINE_DEPTH || parts < cut_u * cut_v;
-    /* Very near a source (s / r >= 4 LG_NEAR_FIELD_RATIO) halving would take many levels to
-     * leave the near field: the part takes the near rule, with more sub-parts where its curvature
-     * asks for them (lg_refine_count, at most LG_MAX_REFINE per axis). */
-    if (near && (s * s >= (16.0f * ratio2) * r2 || exhausted)) {
-      const float part_tol = 0.5f * P.allow / area;
-      const int n_geo = min((int)ceil(LG_SUBCELLS_PER_RATIO * s * rsqrt(r2)), LG_MAX_SUBCELLS);
-      const int n_u = max(lg_refine_count(P.split.x, P.split.z, part_tol), n_geo);
-      const int n_v = max(lg_refine_count(P.split.y, P.split.w, part_tol), n_geo);
-      sum += lg_subcell_illuminance(lum, L, LG_LID_TABLE_ARGS, angles, luts, part_corner, u, v, n, p.z, p.w, n_u, n_v) * area;
-      continue;
-    }
-    if (!near && (!(P.screen * area > P.allow) || exhausted)) {
+    const float area = P.rect.z * P.rect.w;
+    float r2;
+    const int nearness = lg_part_nearness(lum, corner, u, v, &P, &r2);
+    if (nearness == 0 && !(P.screen * area > P.allow)) {
       sum += P.value * area;
       continue;
     }
-    /* The children, with an equal share of the allowance each at first. */
-    const float w = p.z / (float)cut_u, h = p.w / (float)cut_v;
-    const int m = cut_u * cut_v;
     lg_part child[4];
+    const int m =
+        nearness == 2 ? 0 : lg_part_children(lum, L, LG_LID_TABLE_ARGS, angles, luts, corner, u, v, n, &P, nearness == 1, child);
+    if (m == 0) { /* very near, or its budget spent */
+      sum += nearness > 0 ? lg_part_near_rule(lum, L, LG_LID_TABLE_ARGS, angles, luts, corner, u, v, n, &P, r2, 0.5f * P.allow / area)
+                          : P.value * area;
+      continue;
+    }
     bool open[4];
-    for (int j = 0; j < cut_v; ++j)
-      for (int i = 0; i < cut_u; ++i)
-        child[j * cut_u + i] = lg_part_of(lum, L, LG_LID_TABLE_ARGS, angles, luts, corner, u, v, n,
-                                          (float4)(p.x + (float)i * w, p.y + (float)j * h, w, h), P.level + 1, parts / m);
-    /* Those that meet an equal share stop; twice, each time sharing out what was left. */
     float left = P.allow;
     int open_count = m;
     for (int k = 0; k < m; ++k) open[k] = true;
     for (int round = 0; round < 2 && open_count > 0; ++round) {
       const float share = left / (float)open_count;
       for (int k = 0; k < m; ++k) {
-        if (!open[k] || lg_part_is_near(lum, corner, u, v, child[k].rect, ratio2)) continue;
-        const float cost = child[k].screen * (w * h);
+        float r2c;
+        if (!open[k] || lg_part_nearness(lum, corner, u, v, &child[k], &r2c) > 0) continue;
+        const float cost = child[k].screen * (child[k].rect.z * child[k].rect.w);
         if (cost <= share) {
-          sum += child[k].value * (w * h);
+          sum += child[k].value * (child[k].rect.z * child[k].rect.w);
           left -= cost;
           open[k] = false;
           --open_count;
@@ -591,7 +609,7 @@ LG_INLINE float lg_adaptive_part(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L,
       stack[top++] = child[k];
     }
   }
-  return sum / (du * dv);
+  return sum / (cell.rect.z * cell.rect.w);
 }
 
 /* The same for a cell whose far value is not yet known: `corner` and sides du, dv. */
@@ -1301,46 +1319,68 @@ __kernel void lg_direct_far8(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE co
       const int8 quiet = lit & ~(lo_at0 | lo_at1 | hi_at0 | hi_at1) & (z0 >= half_g) & (z1 >= half_g) &
                          (L.n_c <= 2 ? (int8)(-1) : (tc * wc >= half_c) & ((1.0f - tc) * wc >= half_c));
       float8 mean_i = smooth_mean, cov = smooth_cov, left = smooth_left;
-      if (any(~quiet & holds & ~dark & in_band & valid)) {
-        const lg_trap8 Tg = lg_trap8_of(aGu, aGv), Tc = lg_trap8_of(aCu, aCv);
-        const float8 pg0 = lg_trap8_phi(Tg, z0 + shift_g), pg1 = lg_trap8_phi(Tg, z1 - shift_g);
-        const float8 pc0 = lg_trap8_phi(Tc, tc * wc + shift_c), pc1 = lg_trap8_phi(Tc, (1.0f - tc) * wc - shift_c);
+      const int8 modelled = holds & ~dark & in_band & valid;
+      if (any(~quiet & modelled)) {
+        /* Each group of moments only where some modelled lane needs it: the gamma kinks, the C
+         * kinks, the step at an end of the measured range (a table without one has none). A
+         * moment left at 0 is exactly what it would be (a node at least half the span away). */
+        const bool steps = L.jump_lo > 0.0f || L.jump_hi > 0.0f;
+        const bool g_on = steps || any(modelled & ((z0 < half_g) | (z1 < half_g)));
+        const bool c_on = L.n_c > 2 && any(modelled & ((tc * wc < half_c) | ((1.0f - tc) * wc < half_c)));
+        const lg_trap8 Tg = lg_trap8_of(aGu, aGv);
+        float8 pg0 = 0.0f, pg1 = 0.0f, pc0 = 0.0f, pc1 = 0.0f, rg0 = 0.0f, rg1 = 0.0f, k_g = 0.0f;
+        float8 lit_cov = smooth_cov, kinks_g = 0.0f, kinks_c = 0.0f;
+        if (g_on) {
+          pg0 = lg_trap8_phi(Tg, z0 + shift_g), pg1 = lg_trap8_phi(Tg, z1 - shift_g);
+          rg0 = lg_trap8_ramp(Tg, z0 + shift_g), rg1 = lg_trap8_ramp(Tg, z1 - shift_g);
+          k_g = lg_regression8(mu, mv, Gu, Gv);
+          lit_cov += k_g * (kg1 * rg1 - kg0 * rg0);
+          kinks_g = select((float8)(0.0f), fabs(kg0), z0 < half_g) + select((float8)(0.0f), fabs(kg1), z1 < half_g);
+        }
+        if (c_on) {
+          const lg_trap8 Tc = lg_trap8_of(aCu, aCv);
+          pc0 = lg_trap8_phi(Tc, tc * wc + shift_c), pc1 = lg_trap8_phi(Tc, (1.0f - tc) * wc - shift_c);
+          const float8 k_c = lg_regression8(mu, mv, Cu, Cv);
+          lit_cov += k_c * (kc1 * lg_trap8_ramp(Tc, (1.0f - tc) * wc - shift_c) - kc0 * lg_trap8_ramp(Tc, tc * wc + shift_c));
+          kinks_c = select((float8)(0.0f), fabs(kc0), tc * wc < half_c) + select((float8)(0.0f), fabs(kc1), (1.0f - tc) * wc < half_c);
+        }
         const float8 lit_mean = smooth_mean + kg0 * pg0 + kg1 * pg1 + kc0 * pc0 + kc1 * pc1;
-        /* The step: taken away inside the range, the lit sliver alone outside it. */
-        const float8 step_in = select(select((float8)(0.0f), low, lo_at0), high, hi_at1);
-        const float8 z_in = select(select((float8)(0.0f), z0 + shift_g, lo_at0), z1 - shift_g, hi_at1);
-        const float8 step_out = select(high, low, hi_at0);
-        const float8 z_out = select(z1 - shift_g, z0 + shift_g, hi_at0);
-        const float8 step = select(step_out, step_in, lit);
-        const float8 step_z = select(z_out, z_in, lit);
-        const int8 hi_step = select(hi_at0, hi_at1, lit);
-        const int planar_hi = fabs(L.g_lit_hi - 90.0f) < 1e-4f, planar_lo = fabs(L.g_lit_lo - 90.0f) < 1e-4f;
-        const int8 planar = select((int8)(planar_lo ? -1 : 0), (int8)(planar_hi ? -1 : 0), hi_step);
-        const float8 az = fabs(eu.z) * F.du, bz = fabs(ev.z) * F.dv;
-        const lg_trap8 Tp = lg_trap8_of(az, bz);
-        const float8 beyond_plane = lg_trap8_survival(Tp, select(lz, -lz, hi_step));
-        const float8 surv = select(lg_trap8_survival(Tg, step_z), select(1.0f - beyond_plane, beyond_plane, lit), planar);
-        mean_i = select(step_out * surv + select(kg1 * pg1, kg0 * pg0, hi_at0), lit_mean - step_in * surv, lit);
-        const float8 k_g = lg_regression8(mu, mv, Gu, Gv), k_c = lg_regression8(mu, mv, Cu, Cv);
-        const float8 rg0 = lg_trap8_ramp(Tg, z0 + shift_g), rg1 = lg_trap8_ramp(Tg, z1 - shift_g);
-        const float8 lit_cov = smooth_cov + k_g * (kg1 * rg1 - kg0 * rg0) +
-                               k_c * (kc1 * lg_trap8_ramp(Tc, (1.0f - tc) * wc - shift_c) - kc0 * lg_trap8_ramp(Tc, tc * wc + shift_c));
-        const float8 k_p = lg_regression8(mu, mv, (float8)(eu.z * F.du), (float8)(ev.z * F.dv));
-        const float8 beyond_m = select(-k_p, k_p, hi_step) * lg_trap8_step(Tp, select(lz, -lz, hi_step));
-        const float8 side = select(select((float8)(1.0f), (float8)(-1.0f), hi_at0), select((float8)(-1.0f), (float8)(1.0f), hi_at1), lit);
-        const float8 region = select(side * k_g * lg_trap8_step(Tg, step_z), select(-beyond_m, beyond_m, lit), planar);
-        cov = select(select(k_g * kg1 * rg1, -k_g * kg0 * rg0, hi_at0), lit_cov, lit) + select(step, -step, lit) * region;
-        const float8 kinks_g = select((float8)(0.0f), fabs(kg0), z0 < half_g) + select((float8)(0.0f), fabs(kg1), z1 < half_g);
-        const float8 kinks_c = select((float8)(0.0f), fabs(kc0), tc * wc < half_c) +
-                               select((float8)(0.0f), fabs(kc1), (1.0f - tc) * wc < half_c);
-        const float8 hi_g = fmax(aGu, aGv);
-        const float8 step_left = select((float8)(0.0f), fabs(step) * select((float8)(1.0f), fmin(eps_g / hi_g, 1.0f), hi_g > 0.0f),
-                                        (fabs(step_z) < half_g) & ~planar);
+        float8 step_terms = 0.0f, step_left = 0.0f;
+        if (!steps) {
+          /* Without a step every modelled lane is lit. */
+          mean_i = lit_mean;
+          cov = lit_cov;
+        } else {
+          /* The step: taken away inside the range, the lit sliver alone outside it. */
+          const float8 step_in = select(select((float8)(0.0f), low, lo_at0), high, hi_at1);
+          const float8 z_in = select(select((float8)(0.0f), z0 + shift_g, lo_at0), z1 - shift_g, hi_at1);
+          const float8 step_out = select(high, low, hi_at0);
+          const float8 z_out = select(z1 - shift_g, z0 + shift_g, hi_at0);
+          const float8 step = select(step_out, step_in, lit);
+          const float8 step_z = select(z_out, z_in, lit);
+          const int8 hi_step = select(hi_at0, hi_at1, lit);
+          const int planar_hi = fabs(L.g_lit_hi - 90.0f) < 1e-4f, planar_lo = fabs(L.g_lit_lo - 90.0f) < 1e-4f;
+          const int8 planar = select((int8)(planar_lo ? -1 : 0), (int8)(planar_hi ? -1 : 0), hi_step);
+          const float8 az = fabs(eu.z) * F.du, bz = fabs(ev.z) * F.dv;
+          const lg_trap8 Tp = lg_trap8_of(az, bz);
+          const float8 beyond_plane = lg_trap8_survival(Tp, select(lz, -lz, hi_step));
+          const float8 surv = select(lg_trap8_survival(Tg, step_z), select(1.0f - beyond_plane, beyond_plane, lit), planar);
+          mean_i = select(step_out * surv + select(kg1 * pg1, kg0 * pg0, hi_at0), lit_mean - step_in * surv, lit);
+          const float8 k_p = lg_regression8(mu, mv, (float8)(eu.z * F.du), (float8)(ev.z * F.dv));
+          const float8 beyond_m = select(-k_p, k_p, hi_step) * lg_trap8_step(Tp, select(lz, -lz, hi_step));
+          const float8 side =
+              select(select((float8)(1.0f), (float8)(-1.0f), hi_at0), select((float8)(-1.0f), (float8)(1.0f), hi_at1), lit);
+          const float8 region = select(side * k_g * lg_trap8_step(Tg, step_z), select(-beyond_m, beyond_m, lit), planar);
+          cov = select(select(k_g * kg1 * rg1, -k_g * kg0 * rg0, hi_at0), lit_cov, lit) + select(step, -step, lit) * region;
+          const float8 hi_g = fmax(aGu, aGv);
+          step_left = select((float8)(0.0f), fabs(step) * select((float8)(1.0f), fmin(eps_g / hi_g, 1.0f), hi_g > 0.0f),
+                             (fabs(step_z) < half_g) & ~planar);
+          step_terms = fabs(step) * surv;
+        }
         const float8 curv_g = LG_RAD_TO_DEG * (fabs(gu2) * dudu + fabs(gv2) * dvdv + fabs(guv) * dudv);
         const float8 curv_c = LG_RAD_TO_DEG * (fabs(cu2) * dudu + fabs(cv2) * dvdv + fabs(cuv) * dudv);
         left = 0.02f * (kinks_g * curv_g + kinks_c * curv_c) + step_left +
-               0.25f * q * (fabs(kg0) * pg0 + fabs(kg1) * pg1 + fabs(kc0) * pc0 + fabs(kc1) * pc1 + fabs(step) * surv) +
-               smooth_left;
+               0.25f * q * (fabs(kg0) * pg0 + fabs(kg1) * pg1 + fabs(kc0) * pc0 + fabs(kc1) * pc1 + step_terms) + smooth_left;
       }
       float8 value = select(select(centre_i * geometric * mean, geometric * (mean * mean_i + cov), holds), (float8)(0.0f), dark);
       float8 bound = select(select((float8)(INFINITY), fabs(geometric * mean) * left, holds), (float8)(0.0f), dark);

@@ -395,6 +395,7 @@ Real adaptive_value(const LumView<Real>& l, const FaceView<Real>& f, const V3<Re
     int level, budget;
     Real value, allow;
     CurvatureBound<Real> b;
+    Real area() const { return w * h; }
   };
   const auto evaluate = [&](Real x, Real y, Real w, Real h, int level, int budget) {
     Part p{x, y, w, h, level, budget, Real(0), Real(0), {}};
@@ -405,59 +406,64 @@ Real adaptive_value(const LumView<Real>& l, const FaceView<Real>& f, const V3<Re
     p.value = far_value(l, part, centre, p.b);
     return p;
   };
-  const auto is_near = [&](const Part& p, Real scale) {
+  // lg_part_nearness: 0 far, 1 near (to be halved), 2 very near (the near rule); r2 its distance.
+  const auto nearness = [&](const Part& p, Real& r2) {
     const V3<Real> d = corner + f.u * (p.x + Real(0.5) * p.w) + f.v * (p.y + Real(0.5) * p.h) - l.position;
-    return is_near_field(std::max(p.w, p.h), scale * d.dot(d));
+    r2 = d.dot(d);
+    const Real s = std::max(p.w, p.h);
+    return is_near_field(s, Real(16) * r2) ? 2 : is_near_field(s, r2) ? 1 : 0;
   };
+  // lg_part_children: empty when the part may not be halved.
+  const auto children = [&](const Part& p, bool near) {
+    std::vector<Part> out;
+    const Real along_u = p.b.kink_u + p.b.step_u, along_v = p.b.kink_v + p.b.step_v;
+    const int cut_u = near || along_u >= Real(0.3) * along_v ? 2 : 1;
+    const int cut_v = near || along_v >= Real(0.3) * along_u ? 2 : 1;
+    const int m = cut_u * cut_v, parts = p.budget - 1;
+    if (p.level >= LG_REFINE_DEPTH || parts < m) return out;
+    const Real w = p.w / Real(cut_u), h = p.h / Real(cut_v);
+    for (int j = 0; j < cut_v; ++j)
+      for (int i = 0; i < cut_u; ++i) out.push_back(evaluate(p.x + Real(i) * w, p.y + Real(j) * h, w, h, p.level + 1, parts / m));
+    return out;
+  };
+  const auto near_rule = [&](const Part& p, Real r2, Real part_tol) {
+    const int n_geo = near_subcell_count(std::max(p.w, p.h), r2);
+    const int n_u = std::max(refine_count(p.b.kink_u, p.b.step_u, part_tol), n_geo);
+    const int n_v = std::max(refine_count(p.b.kink_v, p.b.step_v, part_tol), n_geo);
+    FaceView<Real> part = f;
+    part.du = p.w;
+    part.dv = p.h;
+    return subcell_value(l, part, corner + f.u * p.x + f.v * p.y, n_u, n_v) * p.area();
+  };
+  // lg_adaptive_part: depth first, each part within its allowance.
   std::vector<Part> stack{evaluate(Real(0), Real(0), f.du, f.dv, 0, LG_REFINE_BUDGET)};
   stack.back().allow = Real(LG_REFINE_SPEND) * tol * (f.du * f.dv);
   Real sum = 0;
   while (!stack.empty()) {
     const Part p = stack.back();
     stack.pop_back();
-    const Real area = p.w * p.h;
-    const int parts = p.budget - 1;
-    const V3<Real> part_corner = corner + f.u * p.x + f.v * p.y;
-    const V3<Real> d = part_corner + f.u * (Real(0.5) * p.w) + f.v * (Real(0.5) * p.h) - l.position;
-    const Real r2 = d.dot(d);
-    const Real s = std::max(p.w, p.h);
-    const bool near = is_near_field(s, r2);
-    const Real along_u = p.b.kink_u + p.b.step_u, along_v = p.b.kink_v + p.b.step_v;
-    const int cut_u = near || along_u >= Real(0.3) * along_v ? 2 : 1;
-    const int cut_v = near || along_v >= Real(0.3) * along_u ? 2 : 1;
-    const bool exhausted = p.level >= LG_REFINE_DEPTH || parts < cut_u * cut_v;
-    if (near && (is_near_field(s, Real(16) * r2) || exhausted)) {
-      const Real part_tol = Real(0.5) * p.allow / area;
-      const int n_geo = near_subcell_count(s, r2);
-      const int n_u = std::max(refine_count(p.b.kink_u, p.b.step_u, part_tol), n_geo);
-      const int n_v = std::max(refine_count(p.b.kink_v, p.b.step_v, part_tol), n_geo);
-      FaceView<Real> part = f;
-      part.du = p.w;
-      part.dv = p.h;
-      sum += subcell_value(l, part, part_corner, n_u, n_v) * area;
+    Real r2;
+    const int at = nearness(p, r2);
+    if (at == 0 && !(p.b.screen * p.area() > p.allow)) {
+      sum += p.value * p.area();
       continue;
     }
-    if (!near && (!(p.b.screen * area > p.allow) || exhausted)) {
-      sum += p.value * area;
+    std::vector<Part> child = at == 2 ? std::vector<Part>{} : children(p, at == 1);
+    if (child.empty()) {
+      sum += at > 0 ? near_rule(p, r2, Real(0.5) * p.allow / p.area()) : p.value * p.area();
       continue;
     }
-    // The children; those within an equal share of the allowance stop, twice, each time
-    // sharing out what was left (lg_adaptive_illuminance).
-    const Real w = p.w / Real(cut_u), h = p.h / Real(cut_v);
-    const int m = cut_u * cut_v;
-    std::vector<Part> child;
-    for (int j = 0; j < cut_v; ++j)
-      for (int i = 0; i < cut_u; ++i) child.push_back(evaluate(p.x + Real(i) * w, p.y + Real(j) * h, w, h, p.level + 1, parts / m));
     std::vector<bool> open(child.size(), true);
     Real left = p.allow;
-    int open_count = m;
+    auto open_count = static_cast<int>(child.size());
     for (int round = 0; round < 2 && open_count > 0; ++round) {
       const Real share = left / Real(open_count);
       for (std::size_t k = 0; k < child.size(); ++k) {
-        if (!open[k] || is_near(child[k], Real(1))) continue;
-        const Real cost = child[k].b.screen * (w * h);
+        Real r2c;
+        if (!open[k] || nearness(child[k], r2c) > 0) continue;
+        const Real cost = child[k].b.screen * child[k].area();
         if (cost <= share) {
-          sum += child[k].value * (w * h);
+          sum += child[k].value * child[k].area();
           left -= cost;
           open[k] = false;
           --open_count;
