@@ -474,6 +474,306 @@ LG_INLINE int lg_refine_count(float kink, float step, float tol) {
   return (int)clamp(ceil(n), 1.0f, (float)LG_MAX_REFINE);
 }
 
+/* A table read per lane (lg_gather8). */
+LG_INLINE float8 lg_gather8(__global const float* t, int8 index) {
+  int iv[8];
+  float out[8];
+  vstore8(index, 0, iv);
+  for (int j = 0; j < 8; ++j) out[j] = t[iv[j]];
+  return vload8(0, out);
+}
+
+/* The vector kernel evaluates many moments of the same trapezoidal Y: its constants and
+ * reciprocals are taken once per lane and luminaire (the formulas are lg_trap_moments'). */
+typedef struct {
+  float8 hi, lo, c1, c2, inv_hi, inv_hilo, var, empty;
+} lg_trap8;
+
+LG_INLINE lg_trap8 lg_trap8_of(float8 a, float8 b) {
+  lg_trap8 T;
+  T.hi = fmax(a, b);
+  T.lo = fmin(a, b);
+  T.c1 = 0.5f * (T.hi - T.lo);
+  T.c2 = 0.5f * (T.hi + T.lo);
+  T.inv_hi = 1.0f / T.hi;
+  T.inv_hilo = T.inv_hi / T.lo; /* infinite when lo = 0: then only used where z >= c2 */
+  T.var = (a * a + b * b) * (1.0f / 12.0f);
+  T.empty = select((float8)(0.0f), (float8)(1.0f), T.hi <= 0.0f);
+  return T;
+}
+
+/* phi, survival and psi at z >= 0. */
+LG_INLINE void lg_trap8_moments(lg_trap8 T, float8 z, float8* phi, float8* surv, float8* psi) {
+  const float8 m = T.c2 - z, m2 = m * m;
+  const float8 c1z = T.c1 - z;
+  const int8 none = (T.empty > 0.0f) | (z >= T.c2), tail = z > T.c1;
+  const float8 lo2 = T.lo * T.lo;
+  *phi = select(select(0.5f * c1z - 0.5f * (T.c1 * T.c1 - z * z) * T.inv_hi + (1.0f / 6.0f) * lo2 * T.inv_hi,
+                       (1.0f / 6.0f) * m2 * m * T.inv_hilo, tail),
+                (float8)(0.0f), none);
+  *surv = select(select(0.5f - z * T.inv_hi, 0.5f * m2 * T.inv_hilo, tail), (float8)(0.0f), none);
+  *psi = select(select(0.5f * c1z * c1z - ((2.0f / 3.0f) * T.c1 * T.c1 * T.c1 - T.c1 * T.c1 * z + (1.0f / 3.0f) * z * z * z) * T.inv_hi +
+                           (1.0f / 3.0f) * lo2 * c1z * T.inv_hi + (1.0f / 12.0f) * lo2 * T.lo * T.inv_hi,
+                       (1.0f / 12.0f) * m2 * m2 * T.inv_hilo, tail),
+                (float8)(0.0f), none);
+}
+
+/* Signed moments: lg_phi_signed, lg_survival_signed, lg_ramp_moment, lg_step_moment. */
+LG_INLINE float8 lg_trap8_phi(lg_trap8 T, float8 z) {
+  float8 phi, surv, psi;
+  lg_trap8_moments(T, fabs(z), &phi, &surv, &psi);
+  return phi + fmax(-z, 0.0f);
+}
+LG_INLINE float8 lg_trap8_survival(lg_trap8 T, float8 z) {
+  float8 phi, surv, psi;
+  lg_trap8_moments(T, fabs(z), &phi, &surv, &psi);
+  return select(1.0f - surv, surv, z >= 0.0f);
+}
+LG_INLINE float8 lg_trap8_ramp(lg_trap8 T, float8 z) {
+  float8 phi, surv, psi;
+  lg_trap8_moments(T, fabs(z), &phi, &surv, &psi);
+  const float8 psi_s = select(T.var + z * z - psi, psi, z >= 0.0f);
+  return psi_s + z * (phi + fmax(-z, 0.0f));
+}
+LG_INLINE float8 lg_trap8_step(lg_trap8 T, float8 z) {
+  float8 phi, surv, psi;
+  lg_trap8_moments(T, fabs(z), &phi, &surv, &psi);
+  return phi + fmax(-z, 0.0f) + z * select(1.0f - surv, surv, z >= 0.0f);
+}
+LG_INLINE float8 lg_regression8(float8 ma, float8 mb, float8 la, float8 lb) {
+  const float8 v = la * la + lb * lb;
+  return select((float8)(0.0f), (ma * la + mb * lb) / v, v > 0.0f);
+}
+
+/* lg_angle_derivatives for both axes and lg_angle_mixed, lane by lane (ld = (lx, ly, lz); eu, ev
+ * uniform), with the reciprocals taken once. */
+LG_INLINE void lg_angle_derivatives8(float8 lx, float8 ly, float8 lz, float8 inv_r, float8 sin_g, float3 eu, float3 ev,
+                                     float8* gu1, float8* gu2, float8* cu1, float8* cu2, float8* gv1, float8* gv2,
+                                     float8* cv1, float8* cv2, float8* guv, float8* cuv) {
+  const float8 inv_r2 = inv_r * inv_r, inv_r3 = inv_r2 * inv_r;
+  const float8 inv_s = 1.0f / sin_g, wz = lz * inv_r;
+  const float8 inv_s3 = inv_s * inv_s * inv_s;
+  const float8 inv_rho2 = 1.0f / (lx * lx + ly * ly);
+  const float8 du = lx * eu.x + ly * eu.y + lz * eu.z, dv = lx * ev.x + ly * ev.y + lz * ev.z;
+  const float8 fu = -eu.z * inv_r + lz * du * inv_r3, fv = -ev.z * inv_r + lz * dv * inv_r3;
+  const float8 fuu = (2.0f * eu.z * du + lz - 3.0f * lz * du * du * inv_r2) * inv_r3;
+  const float8 fvv = (2.0f * ev.z * dv + lz - 3.0f * lz * dv * dv * inv_r2) * inv_r3;
+  const float8 fuv = (eu.z * dv + ev.z * du - 3.0f * lz * du * dv * inv_r2) * inv_r3;
+  *gu1 = (eu.z - wz * du * inv_r) * inv_r * inv_s;
+  *gv1 = (ev.z - wz * dv * inv_r) * inv_r * inv_s;
+  *gu2 = -fuu * inv_s + fu * fu * wz * inv_s3;
+  *gv2 = -fvv * inv_s + fv * fv * wz * inv_s3;
+  *guv = -fuv * inv_s + fu * fv * wz * inv_s3;
+  const float8 cru = lx * eu.y - ly * eu.x, crv = lx * ev.y - ly * ev.x;
+  const float8 inv_rho4 = inv_rho2 * inv_rho2;
+  *cu1 = cru * inv_rho2;
+  *cv1 = crv * inv_rho2;
+  *cu2 = -2.0f * cru * (lx * eu.x + ly * eu.y) * inv_rho4;
+  *cv2 = -2.0f * crv * (lx * ev.x + ly * ev.y) * inv_rho4;
+  *cuv = (ev.x * eu.y - ev.y * eu.x) * inv_rho2 - 2.0f * cru * (lx * ev.x + ly * ev.y) * inv_rho4;
+}
+
+/* The far rule (lg_far_table_illuminance times lg_cell_share) for eight cells at once, lane by
+ * lane: centres (cx, cy, cz) on a face with axes U, V and normal N, sides du, dv. Returns the
+ * values; *bound_out gets their bounds, *holds_out where the rule holds (or the cell is dark).
+ * Where it does not hold the bound is infinite, or, when `split` is given (four float8: kink_u,
+ * kink_v, step_u, step_v of lg_curvature_bound), the worst-case bound, as the scalar rule gives.
+ * The split is computed only in lanes where it may be used: where the rule does not hold, the
+ * bound exceeds `split_above` or the squared distance is at most `near_r2` (elsewhere 0).
+ * `active`: the lanes whose results are used (the others only compute). lg_direct_far8 runs it
+ * for every texel, lg_adaptive_part for the children of a halved part. */
+LG_INLINE float8 lg_far_rule8(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, LG_LID_TABLE_PARAM, __global const float* angles,
+                              __global const int* luts, float3 U, float3 V, float3 N, float du, float dv, float8 cx, float8 cy,
+                              float8 cz, int8 active, float8* split, float split_above, float near_r2, float8* bound_out,
+                              int8* holds_out) {
+  const float8 dx = cx - lum->position.x, dy = cy - lum->position.y, dz = cz - lum->position.z;
+  const float8 h = fmax(-(dx * N.x + dy * N.y + dz * N.z), 0.0f);
+  const float8 r2 = dx * dx + dy * dy + dz * dz;
+  const float8 inv_r = rsqrt(r2);
+  const float8 a = dx * U.x + dy * U.y + dz * U.z;
+  const float8 b = dx * V.x + dy * V.y + dz * V.z;
+  const float8 mean = 1.0f + (du * du * (5.0f * a * a - r2) + dv * dv * (5.0f * b * b - r2)) / (8.0f * r2 * r2);
+  const float8 lx = lum->to_local0.x * dx + lum->to_local0.y * dy + lum->to_local0.z * dz;
+  const float8 ly = lum->to_local1.x * dx + lum->to_local1.y * dy + lum->to_local1.z * dz;
+  const float8 lz = lum->to_local2.x * dx + lum->to_local2.y * dy + lum->to_local2.z * dz;
+  const float8 gamma = lg_atan2_8(sqrt(lx * lx + ly * ly), -lz) * LG_RAD_TO_DEG;
+  float8 c = lg_atan2_8(ly, lx) * LG_RAD_TO_DEG;
+  c = select(c, c + 360.0f, c < 0.0f);
+  int8 ic, ig;
+  float8 tc, tg;
+  lg_locate8(angles + L.c_angles, L.n_c, luts + L.c_lut, L.c_lut_size, L.c_lut_scale, L.c_inv_step, c, &ic, &tc);
+  lg_locate8(angles + L.g_angles, L.n_gamma, luts + L.g_lut, L.g_lut_size, L.g_lut_scale, L.g_inv_step, gamma, &ig, &tg);
+  {
+    const int8 at_end = (gamma == L.g_lit_hi) & (ig > 0) & (tg <= 0.0f);
+    ig = select(ig, ig - 1, at_end);
+    tg = select(tg, (float8)(1.0f), at_end);
+  }
+  float8 i00, i10, i01, i11, kg0, kg1, kc0, kc1;
+  lg_fetch8(L, LG_LID_TABLE_ARGS, ic, tc, ig, tg, &i00, &i10, &i01, &i11, &kg0, &kg1, &kc0, &kc1);
+  const float8 low = i00 + (i10 - i00) * tc, high = i01 + (i11 - i01) * tc;
+  const int8 lit = (gamma >= L.g_lit_lo) & (gamma <= L.g_lit_hi);
+  const float8 centre_i = select((float8)(0.0f), low + (high - low) * tg, lit);
+  const float8 geometric = h * inv_r * inv_r * inv_r;
+  const float3 eu = (float3)(dot(lum->to_local0.xyz, U), dot(lum->to_local1.xyz, U),
+                             dot(lum->to_local2.xyz, U));
+  const float3 ev = (float3)(dot(lum->to_local0.xyz, V), dot(lum->to_local1.xyz, V),
+                             dot(lum->to_local2.xyz, V));
+  const float8 wc = L.c_inv_step > 0.0f ? (float8)(1.0f / L.c_inv_step)
+                                        : lg_gather8(angles + L.c_angles + 1, ic) - lg_gather8(angles + L.c_angles, ic);
+  const float8 wg = L.g_inv_step > 0.0f ? (float8)(1.0f / L.g_inv_step)
+                                        : lg_gather8(angles + L.g_angles + 1, ig) - lg_gather8(angles + L.g_angles, ig);
+  /* lg_far_illuminance's corrections (same operations, lane by lane); where they do not hold
+   * the bound is infinite, so that lg_direct_refine takes the texel. */
+  __global const float* t = angles + L.curv;
+  const float8 sin_raw = sqrt(lx * lx + ly * ly) * inv_r;
+  const float8 sin_g = fmax(sin_raw, 1e-6f);
+  float8 gu1, gu2, cu1, cu2, gv1, gv2, cv1, cv2, guv, cuv;
+  lg_angle_derivatives8(lx, ly, lz, inv_r, sin_g, eu, ev, &gu1, &gu2, &cu1, &cu2, &gv1, &gv2, &cv1, &cv2, &guv, &cuv);
+  const float8 Gu = gu1 * (du * LG_RAD_TO_DEG), Gv = gv1 * (dv * LG_RAD_TO_DEG);
+  const float8 Cu = cu1 * (du * LG_RAD_TO_DEG), Cv = cv1 * (dv * LG_RAD_TO_DEG);
+  const float8 aGu = fabs(Gu), aGv = fabs(Gv), aCu = fabs(Cu), aCv = fabs(Cv);
+  const float8 span_g = aGu + aGv, span_c = aCu + aCv;
+  const float8 lo = gamma - 0.5f * span_g, hi = gamma + 0.5f * span_g;
+  const float dudu = du * du, dudv = du * dv, dvdv = dv * dv;
+  const float8 eps_g = LG_RAD_TO_DEG * ((fabs(gu2) * dudu + fabs(gv2) * dvdv) * (1.0f / 12.0f) + 0.25f * fabs(guv) * dudv);
+  const float8 eps_c = LG_RAD_TO_DEG * ((fabs(cu2) * dudu + fabs(cv2) * dvdv) * (1.0f / 12.0f) + 0.25f * fabs(cuv) * dudv);
+  const float8 node0 = gamma - tg * wg, node1 = node0 + wg;
+  const float8 tie = 1e-4f * wg;
+  const int8 hi_at1 = L.jump_hi > 0.0f ? fabs(node1 - L.g_lit_hi) < tie : (int8)(0);
+  const int8 hi_at0 = L.jump_hi > 0.0f ? fabs(node0 - L.g_lit_hi) < tie : (int8)(0);
+  const int8 lo_at0 = L.jump_lo > 0.0f ? fabs(node0 - L.g_lit_lo) < tie : (int8)(0);
+  const int8 lo_at1 = L.jump_lo > 0.0f ? fabs(node1 - L.g_lit_lo) < tie : (int8)(0);
+  const int8 holds = (sin_raw > 1e-6f) & (lo > 0.0f) & (hi < 180.0f) & (0.5f * span_g + eps_g < t[LG_CURV_MIN_STEP]) &
+                     (L.n_c <= 2 ? (int8)(-1) : (0.5f * span_c + eps_c < t[LG_CURV_MIN_STEP + 1])) &
+                     (lit | ((gamma > L.g_lit_hi) & hi_at0) | ((gamma < L.g_lit_lo) & lo_at1));
+  const int8 dark = ~lit & ((hi < L.g_lit_lo) | (lo > L.g_lit_hi));
+  const float8 slope_g = (high - low) / wg;
+  const float8 slope_c = ((i10 - i00) * (1.0f - tg) + (i11 - i01) * tg) / wc;
+  const float8 twist = ((i11 - i01) - (i10 - i00)) / (wc * wg);
+  const float8 z0 = tg * wg, z1 = (1.0f - tg) * wg;
+  const float8 shift_g = (LG_RAD_TO_DEG / 24.0f) * (dudu * gu2 + dvdv * gv2);
+  const float8 shift_c = (LG_RAD_TO_DEG / 24.0f) * (dudu * cu2 + dvdv * cv2);
+  const float8 mu = -3.0f * a * du * inv_r * inv_r, mv = -3.0f * b * dv * inv_r * inv_r;
+  const float8 q = (du + dv) * inv_r;
+  const float8 half_g = 0.5f * span_g + eps_g + fabs(shift_g), half_c = 0.5f * span_c + eps_c + fabs(shift_c);
+  /* The corrections that hold everywhere: the slopes times the mean shifts, the twist times
+   * the covariance of the angles, the slopes' covariance with the geometric factor. */
+  const float8 smooth_mean = centre_i + slope_g * shift_g + slope_c * shift_c + twist * (Gu * Cu + Gv * Cv) * (1.0f / 12.0f);
+  const float8 smooth_cov = (1.0f / 12.0f) * ((slope_g * Gu + slope_c * Cu) * mu + (slope_g * Gv + slope_c * Cv) * mv);
+  const float8 smooth_left = q * q * (fabs(slope_g) * eps_g + fabs(slope_c) * eps_c);
+  /* A lane is quiet when no node of the table and no end of the measured range lies within
+   * the cell's span of angles: then every trapezoid moment below is exactly 0 (each kink is
+   * at least half the span away, lg_trap8_moments' "none"), and the terms above are the
+   * whole rule. A work item whose modelled lanes are all quiet skips the moments. */
+  const int8 quiet = lit & ~(lo_at0 | lo_at1 | hi_at0 | hi_at1) & (z0 >= half_g) & (z1 >= half_g) &
+                     (L.n_c <= 2 ? (int8)(-1) : (tc * wc >= half_c) & ((1.0f - tc) * wc >= half_c));
+  float8 mean_i = smooth_mean, cov = smooth_cov, left = smooth_left;
+  const int8 modelled = holds & ~dark & active;
+  if (any(~quiet & modelled)) {
+    /* Each group of moments only where some modelled lane needs it: the gamma kinks, the C
+     * kinks, the step at an end of the measured range (a table without one has none). A
+     * moment left at 0 is exactly what it would be (a node at least half the span away). */
+    const bool steps = L.jump_lo > 0.0f || L.jump_hi > 0.0f;
+    const bool g_on = steps || any(modelled & ((z0 < half_g) | (z1 < half_g)));
+    const bool c_on = L.n_c > 2 && any(modelled & ((tc * wc < half_c) | ((1.0f - tc) * wc < half_c)));
+    const lg_trap8 Tg = lg_trap8_of(aGu, aGv);
+    float8 pg0 = 0.0f, pg1 = 0.0f, pc0 = 0.0f, pc1 = 0.0f, rg0 = 0.0f, rg1 = 0.0f, k_g = 0.0f;
+    float8 lit_cov = smooth_cov, kinks_g = 0.0f, kinks_c = 0.0f;
+    if (g_on) {
+      pg0 = lg_trap8_phi(Tg, z0 + shift_g), pg1 = lg_trap8_phi(Tg, z1 - shift_g);
+      rg0 = lg_trap8_ramp(Tg, z0 + shift_g), rg1 = lg_trap8_ramp(Tg, z1 - shift_g);
+      k_g = lg_regression8(mu, mv, Gu, Gv);
+      lit_cov += k_g * (kg1 * rg1 - kg0 * rg0);
+      kinks_g = select((float8)(0.0f), fabs(kg0), z0 < half_g) + select((float8)(0.0f), fabs(kg1), z1 < half_g);
+    }
+    if (c_on) {
+      const lg_trap8 Tc = lg_trap8_of(aCu, aCv);
+      pc0 = lg_trap8_phi(Tc, tc * wc + shift_c), pc1 = lg_trap8_phi(Tc, (1.0f - tc) * wc - shift_c);
+      const float8 k_c = lg_regression8(mu, mv, Cu, Cv);
+      lit_cov += k_c * (kc1 * lg_trap8_ramp(Tc, (1.0f - tc) * wc - shift_c) - kc0 * lg_trap8_ramp(Tc, tc * wc + shift_c));
+      kinks_c = select((float8)(0.0f), fabs(kc0), tc * wc < half_c) + select((float8)(0.0f), fabs(kc1), (1.0f - tc) * wc < half_c);
+    }
+    const float8 lit_mean = smooth_mean + kg0 * pg0 + kg1 * pg1 + kc0 * pc0 + kc1 * pc1;
+    float8 step_terms = 0.0f, step_left = 0.0f;
+    if (!steps) {
+      /* Without a step every modelled lane is lit. */
+      mean_i = lit_mean;
+      cov = lit_cov;
+    } else {
+      /* The step: taken away inside the range, the lit sliver alone outside it. */
+      const float8 step_in = select(select((float8)(0.0f), low, lo_at0), high, hi_at1);
+      const float8 z_in = select(select((float8)(0.0f), z0 + shift_g, lo_at0), z1 - shift_g, hi_at1);
+      const float8 step_out = select(high, low, hi_at0);
+      const float8 z_out = select(z1 - shift_g, z0 + shift_g, hi_at0);
+      const float8 step = select(step_out, step_in, lit);
+      const float8 step_z = select(z_out, z_in, lit);
+      const int8 hi_step = select(hi_at0, hi_at1, lit);
+      const int planar_hi = fabs(L.g_lit_hi - 90.0f) < 1e-4f, planar_lo = fabs(L.g_lit_lo - 90.0f) < 1e-4f;
+      const int8 planar = select((int8)(planar_lo ? -1 : 0), (int8)(planar_hi ? -1 : 0), hi_step);
+      const float8 az = fabs(eu.z) * du, bz = fabs(ev.z) * dv;
+      const lg_trap8 Tp = lg_trap8_of(az, bz);
+      const float8 beyond_plane = lg_trap8_survival(Tp, select(lz, -lz, hi_step));
+      const float8 surv = select(lg_trap8_survival(Tg, step_z), select(1.0f - beyond_plane, beyond_plane, lit), planar);
+      mean_i = select(step_out * surv + select(kg1 * pg1, kg0 * pg0, hi_at0), lit_mean - step_in * surv, lit);
+      const float8 k_p = lg_regression8(mu, mv, (float8)(eu.z * du), (float8)(ev.z * dv));
+      const float8 beyond_m = select(-k_p, k_p, hi_step) * lg_trap8_step(Tp, select(lz, -lz, hi_step));
+      const float8 side =
+          select(select((float8)(1.0f), (float8)(-1.0f), hi_at0), select((float8)(-1.0f), (float8)(1.0f), hi_at1), lit);
+      const float8 region = select(side * k_g * lg_trap8_step(Tg, step_z), select(-beyond_m, beyond_m, lit), planar);
+      cov = select(select(k_g * kg1 * rg1, -k_g * kg0 * rg0, hi_at0), lit_cov, lit) + select(step, -step, lit) * region;
+      const float8 hi_g = fmax(aGu, aGv);
+      step_left = select((float8)(0.0f), fabs(step) * select((float8)(1.0f), fmin(eps_g / hi_g, 1.0f), hi_g > 0.0f),
+                         (fabs(step_z) < half_g) & ~planar);
+      step_terms = fabs(step) * surv;
+    }
+    const float8 curv_g = LG_RAD_TO_DEG * (fabs(gu2) * dudu + fabs(gv2) * dvdv + fabs(guv) * dudv);
+    const float8 curv_c = LG_RAD_TO_DEG * (fabs(cu2) * dudu + fabs(cv2) * dvdv + fabs(cuv) * dudv);
+    left = 0.02f * (kinks_g * curv_g + kinks_c * curv_c) + step_left +
+           0.25f * q * (fabs(kg0) * pg0 + fabs(kg1) * pg1 + fabs(kc0) * pc0 + fabs(kc1) * pc1 + step_terms) + smooth_left;
+  }
+  float8 value = select(select(centre_i * geometric * mean, geometric * (mean * mean_i + cov), holds), (float8)(0.0f), dark);
+  float8 bound = select(select((float8)(INFINITY), fabs(geometric * mean) * left, holds), (float8)(0.0f), dark);
+  if (split != 0) {
+    /* Each active lane's worst-case bound per axis (lg_curvature_bound, lane by lane), which
+     * also stands for the bound of a lane where the rule does not hold (lg_far_table_illuminance). */
+    float gmv[8], wx[8], wy[8], wz[8], qv8[8], cv8[8], gv8[8], tcv[8], wcv[8], tgv[8], wgv[8], bv[8], sx[8], sy[8], sz[8], sw[8];
+    int icv[8], igv[8], on[8], hv[8];
+    vstore8(fabs(geometric * mean), 0, gmv);
+    vstore8(lx * inv_r, 0, wx), vstore8(ly * inv_r, 0, wy), vstore8(lz * inv_r, 0, wz), vstore8(inv_r, 0, qv8);
+    vstore8(c, 0, cv8), vstore8(gamma, 0, gv8), vstore8(tc, 0, tcv), vstore8(wc, 0, wcv), vstore8(tg, 0, tgv), vstore8(wg, 0, wgv);
+    const float8 r2c = dx * dx + dy * dy + dz * dz;
+    const int8 wanted = ~holds | (bound > split_above) | (r2c <= near_r2);
+    vstore8(ic, 0, icv), vstore8(ig, 0, igv), vstore8(active & ~dark & wanted, 0, on), vstore8(holds, 0, hv), vstore8(bound, 0, bv);
+    for (int j = 0; j < 8; ++j) {
+      float4 sp = (float4)(0.0f);
+      if (on[j]) {
+        const float worst = lg_curvature_bound(L, angles, (float3)(wx[j], wy[j], wz[j]), eu, ev, du * qv8[j], dv * qv8[j], cv8[j],
+                                               gv8[j], icv[j], tcv[j], wcv[j], igv[j], tgv[j], wgv[j], &sp);
+        sp *= gmv[j];
+        if (!hv[j]) bv[j] = gmv[j] * worst;
+      }
+      sx[j] = sp.x, sy[j] = sp.y, sz[j] = sp.z, sw[j] = sp.w;
+    }
+    bound = vload8(0, bv);
+    split[0] = vload8(0, sx), split[1] = vload8(0, sy), split[2] = vload8(0, sz), split[3] = vload8(0, sw);
+  }
+  if (lum->share != LG_SHARE_ALL) {
+    float k[8], px[8], py[8], pz[8];
+    vstore8(cx, 0, px);
+    vstore8(cy, 0, py);
+    vstore8(cz, 0, pz);
+    for (int j = 0; j < 8; ++j) k[j] = lg_cell_share(lum, (float3)(px[j], py[j], pz[j]), U, V, du, dv);
+    const float8 share = vload8(0, k);
+    value *= share;
+    bound = select(bound * share, (float8)(0.0f), share <= 0.0f);
+    if (split != 0)
+      for (int k = 0; k < 4; ++k) split[k] = select(split[k] * share, (float8)(0.0f), share <= 0.0f);
+  }
+  *bound_out = bound;
+  *holds_out = holds | dark;
+  return value;
+}
+
 /* One part of a cell in lg_adaptive_illuminance: its place (x0, y0 from the cell's corner,
  * width, height), its far value and bounds, and what it may still spend. */
 typedef struct {
@@ -512,10 +812,40 @@ LG_INLINE int lg_part_children(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, L
   if (P->level >= LG_REFINE_DEPTH || parts < m) return 0;
   const float4 p = P->rect;
   const float w = p.z / (float)cut_u, h = p.w / (float)cut_v;
+#ifdef LG_VECTOR_PARTS
+  /* All children in one call of the vector far rule (lanes past the children repeat the first). */
+  float px[8], py[8], pz[8];
+  for (int k = 0; k < 8; ++k) {
+    const int i = k < m ? k % cut_u : 0, j = k < m ? k / cut_u : 0;
+    const float3 c = corner + (p.x + ((float)i + 0.5f) * w) * u + (p.y + ((float)j + 0.5f) * h) * v;
+    px[k] = c.x, py[k] = c.y, pz[k] = c.z;
+  }
+  float8 split[4], bound;
+  int8 holds;
+  /* A child within an equal share of P's allowance stops without its split (unless near). */
+  const float s_child = fmax(w, h);
+  const float8 value = lg_far_rule8(lum, L, LG_LID_TABLE_ARGS, angles, luts, u, v, n, w, h, vload8(0, px), vload8(0, py),
+                                    vload8(0, pz), (int8)(0, 1, 2, 3, 4, 5, 6, 7) < (int8)(m), split, P->allow / ((float)m * w * h),
+                                    s_child * s_child / (LG_NEAR_FIELD_RATIO * LG_NEAR_FIELD_RATIO), &bound, &holds);
+  float vv[8], bv[8], s0[8], s1[8], s2[8], s3[8];
+  int hv[8];
+  vstore8(value, 0, vv), vstore8(bound, 0, bv), vstore8(holds, 0, hv);
+  vstore8(split[0], 0, s0), vstore8(split[1], 0, s1), vstore8(split[2], 0, s2), vstore8(split[3], 0, s3);
+  for (int k = 0; k < m; ++k) {
+    lg_part C;
+    C.rect = (float4)(p.x + (float)(k % cut_u) * w, p.y + (float)(k / cut_u) * h, w, h);
+    C.split = (float4)(s0[k], s1[k], s2[k], s3[k]);
+    C.value = vv[k], C.screen = bv[k], C.allow = 0.0f;
+    C.level = P->level + 1, C.budget = parts / m;
+    C.modelled = hv[k] != 0;
+    child[k] = C;
+  }
+#else
   for (int j = 0; j < cut_v; ++j)
     for (int i = 0; i < cut_u; ++i)
       child[j * cut_u + i] = lg_part_of(lum, L, LG_LID_TABLE_ARGS, angles, luts, corner, u, v, n,
                                         (float4)(p.x + (float)i * w, p.y + (float)j * h, w, h), P->level + 1, parts / m);
+#endif
   return m;
 }
 
@@ -1050,105 +1380,6 @@ LG_INLINE int8 lg_box_touches8(const lg_box o, float8 ax, float8 ay, float8 az, 
 }
 #endif
 
-/* float8 lg_curvature_bound (same operations, lane by lane; the table reads are gathers). */
-LG_INLINE float8 lg_gather8(__global const float* t, int8 index) {
-  int iv[8];
-  float out[8];
-  vstore8(index, 0, iv);
-  for (int j = 0; j < 8; ++j) out[j] = t[iv[j]];
-  return vload8(0, out);
-}
-
-/* The vector kernel evaluates many moments of the same trapezoidal Y: its constants and
- * reciprocals are taken once per lane and luminaire (the formulas are lg_trap_moments'). */
-typedef struct {
-  float8 hi, lo, c1, c2, inv_hi, inv_hilo, var, empty;
-} lg_trap8;
-
-LG_INLINE lg_trap8 lg_trap8_of(float8 a, float8 b) {
-  lg_trap8 T;
-  T.hi = fmax(a, b);
-  T.lo = fmin(a, b);
-  T.c1 = 0.5f * (T.hi - T.lo);
-  T.c2 = 0.5f * (T.hi + T.lo);
-  T.inv_hi = 1.0f / T.hi;
-  T.inv_hilo = T.inv_hi / T.lo; /* infinite when lo = 0: then only used where z >= c2 */
-  T.var = (a * a + b * b) * (1.0f / 12.0f);
-  T.empty = select((float8)(0.0f), (float8)(1.0f), T.hi <= 0.0f);
-  return T;
-}
-
-/* phi, survival and psi at z >= 0. */
-LG_INLINE void lg_trap8_moments(lg_trap8 T, float8 z, float8* phi, float8* surv, float8* psi) {
-  const float8 m = T.c2 - z, m2 = m * m;
-  const float8 c1z = T.c1 - z;
-  const int8 none = (T.empty > 0.0f) | (z >= T.c2), tail = z > T.c1;
-  const float8 lo2 = T.lo * T.lo;
-  *phi = select(select(0.5f * c1z - 0.5f * (T.c1 * T.c1 - z * z) * T.inv_hi + (1.0f / 6.0f) * lo2 * T.inv_hi,
-                       (1.0f / 6.0f) * m2 * m * T.inv_hilo, tail),
-                (float8)(0.0f), none);
-  *surv = select(select(0.5f - z * T.inv_hi, 0.5f * m2 * T.inv_hilo, tail), (float8)(0.0f), none);
-  *psi = select(select(0.5f * c1z * c1z - ((2.0f / 3.0f) * T.c1 * T.c1 * T.c1 - T.c1 * T.c1 * z + (1.0f / 3.0f) * z * z * z) * T.inv_hi +
-                           (1.0f / 3.0f) * lo2 * c1z * T.inv_hi + (1.0f / 12.0f) * lo2 * T.lo * T.inv_hi,
-                       (1.0f / 12.0f) * m2 * m2 * T.inv_hilo, tail),
-                (float8)(0.0f), none);
-}
-
-/* Signed moments: lg_phi_signed, lg_survival_signed, lg_ramp_moment, lg_step_moment. */
-LG_INLINE float8 lg_trap8_phi(lg_trap8 T, float8 z) {
-  float8 phi, surv, psi;
-  lg_trap8_moments(T, fabs(z), &phi, &surv, &psi);
-  return phi + fmax(-z, 0.0f);
-}
-LG_INLINE float8 lg_trap8_survival(lg_trap8 T, float8 z) {
-  float8 phi, surv, psi;
-  lg_trap8_moments(T, fabs(z), &phi, &surv, &psi);
-  return select(1.0f - surv, surv, z >= 0.0f);
-}
-LG_INLINE float8 lg_trap8_ramp(lg_trap8 T, float8 z) {
-  float8 phi, surv, psi;
-  lg_trap8_moments(T, fabs(z), &phi, &surv, &psi);
-  const float8 psi_s = select(T.var + z * z - psi, psi, z >= 0.0f);
-  return psi_s + z * (phi + fmax(-z, 0.0f));
-}
-LG_INLINE float8 lg_trap8_step(lg_trap8 T, float8 z) {
-  float8 phi, surv, psi;
-  lg_trap8_moments(T, fabs(z), &phi, &surv, &psi);
-  return phi + fmax(-z, 0.0f) + z * select(1.0f - surv, surv, z >= 0.0f);
-}
-LG_INLINE float8 lg_regression8(float8 ma, float8 mb, float8 la, float8 lb) {
-  const float8 v = la * la + lb * lb;
-  return select((float8)(0.0f), (ma * la + mb * lb) / v, v > 0.0f);
-}
-
-/* lg_angle_derivatives for both axes and lg_angle_mixed, lane by lane (ld = (lx, ly, lz); eu, ev
- * uniform), with the reciprocals taken once. */
-LG_INLINE void lg_angle_derivatives8(float8 lx, float8 ly, float8 lz, float8 inv_r, float8 sin_g, float3 eu, float3 ev,
-                                     float8* gu1, float8* gu2, float8* cu1, float8* cu2, float8* gv1, float8* gv2,
-                                     float8* cv1, float8* cv2, float8* guv, float8* cuv) {
-  const float8 inv_r2 = inv_r * inv_r, inv_r3 = inv_r2 * inv_r;
-  const float8 inv_s = 1.0f / sin_g, wz = lz * inv_r;
-  const float8 inv_s3 = inv_s * inv_s * inv_s;
-  const float8 inv_rho2 = 1.0f / (lx * lx + ly * ly);
-  const float8 du = lx * eu.x + ly * eu.y + lz * eu.z, dv = lx * ev.x + ly * ev.y + lz * ev.z;
-  const float8 fu = -eu.z * inv_r + lz * du * inv_r3, fv = -ev.z * inv_r + lz * dv * inv_r3;
-  const float8 fuu = (2.0f * eu.z * du + lz - 3.0f * lz * du * du * inv_r2) * inv_r3;
-  const float8 fvv = (2.0f * ev.z * dv + lz - 3.0f * lz * dv * dv * inv_r2) * inv_r3;
-  const float8 fuv = (eu.z * dv + ev.z * du - 3.0f * lz * du * dv * inv_r2) * inv_r3;
-  *gu1 = (eu.z - wz * du * inv_r) * inv_r * inv_s;
-  *gv1 = (ev.z - wz * dv * inv_r) * inv_r * inv_s;
-  *gu2 = -fuu * inv_s + fu * fu * wz * inv_s3;
-  *gv2 = -fvv * inv_s + fv * fv * wz * inv_s3;
-  *guv = -fuv * inv_s + fu * fv * wz * inv_s3;
-  const float8 cru = lx * eu.y - ly * eu.x, crv = lx * ev.y - ly * ev.x;
-  const float8 inv_rho4 = inv_rho2 * inv_rho2;
-  *cu1 = cru * inv_rho2;
-  *cv1 = crv * inv_rho2;
-  *cu2 = -2.0f * cru * (lx * eu.x + ly * eu.y) * inv_rho4;
-  *cv2 = -2.0f * crv * (lx * ev.x + ly * ev.y) * inv_rho4;
-  *cuv = (ev.x * eu.y - ev.y * eu.x) * inv_rho2 - 2.0f * cru * (lx * ev.x + ly * ev.y) * inv_rho4;
-}
-
 /* Eight slots per work item with explicit float8 arithmetic (CPU devices: one AVX lane per
  * texel; PoCL does not vectorise the scalar kernel across work items because of its luminaire
  * loop). Same operations as lg_direct_far, lane by lane. */
@@ -1238,162 +1469,11 @@ __kernel void lg_direct_far8(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE co
         const float8 ahead = dx * lum->facing.x + dy * lum->facing.y + dz * lum->facing.z;
         if (!any((ahead >= -reach) & in_band & valid)) continue;
       }
-      const float8 h = fmax(-(dx * F.normal.x + dy * F.normal.y + dz * F.normal.z), 0.0f);
+      float8 bound;
+      int8 rule_holds;
+      float8 value = lg_far_rule8(lum, L, LG_LID_TABLE_ARGS, angles, luts, F.u_axis.xyz, F.v_axis.xyz, F.normal.xyz, F.du, F.dv, cx,
+                                  cy, cz, in_band & valid, 0, 0.0f, 0.0f, &bound, &rule_holds);
       const float8 r2 = dx * dx + dy * dy + dz * dz;
-      const float8 inv_r = rsqrt(r2);
-      const float8 a = dx * F.u_axis.x + dy * F.u_axis.y + dz * F.u_axis.z;
-      const float8 b = dx * F.v_axis.x + dy * F.v_axis.y + dz * F.v_axis.z;
-      const float8 mean = 1.0f + (F.du * F.du * (5.0f * a * a - r2) + F.dv * F.dv * (5.0f * b * b - r2)) / (8.0f * r2 * r2);
-      const float8 lx = lum->to_local0.x * dx + lum->to_local0.y * dy + lum->to_local0.z * dz;
-      const float8 ly = lum->to_local1.x * dx + lum->to_local1.y * dy + lum->to_local1.z * dz;
-      const float8 lz = lum->to_local2.x * dx + lum->to_local2.y * dy + lum->to_local2.z * dz;
-      const float8 gamma = lg_atan2_8(sqrt(lx * lx + ly * ly), -lz) * LG_RAD_TO_DEG;
-      float8 c = lg_atan2_8(ly, lx) * LG_RAD_TO_DEG;
-      c = select(c, c + 360.0f, c < 0.0f);
-      int8 ic, ig;
-      float8 tc, tg;
-      lg_locate8(angles + L.c_angles, L.n_c, luts + L.c_lut, L.c_lut_size, L.c_lut_scale, L.c_inv_step, c, &ic, &tc);
-      lg_locate8(angles + L.g_angles, L.n_gamma, luts + L.g_lut, L.g_lut_size, L.g_lut_scale, L.g_inv_step, gamma, &ig, &tg);
-      {
-        const int8 at_end = (gamma == L.g_lit_hi) & (ig > 0) & (tg <= 0.0f);
-        ig = select(ig, ig - 1, at_end);
-        tg = select(tg, (float8)(1.0f), at_end);
-      }
-      float8 i00, i10, i01, i11, kg0, kg1, kc0, kc1;
-      lg_fetch8(L, LG_LID_TABLE_ARGS, ic, tc, ig, tg, &i00, &i10, &i01, &i11, &kg0, &kg1, &kc0, &kc1);
-      const float8 low = i00 + (i10 - i00) * tc, high = i01 + (i11 - i01) * tc;
-      const int8 lit = (gamma >= L.g_lit_lo) & (gamma <= L.g_lit_hi);
-      const float8 centre_i = select((float8)(0.0f), low + (high - low) * tg, lit);
-      const float8 geometric = h * inv_r * inv_r * inv_r;
-      const float3 eu = (float3)(dot(lum->to_local0.xyz, F.u_axis.xyz), dot(lum->to_local1.xyz, F.u_axis.xyz),
-                                 dot(lum->to_local2.xyz, F.u_axis.xyz));
-      const float3 ev = (float3)(dot(lum->to_local0.xyz, F.v_axis.xyz), dot(lum->to_local1.xyz, F.v_axis.xyz),
-                                 dot(lum->to_local2.xyz, F.v_axis.xyz));
-      const float8 wc = L.c_inv_step > 0.0f ? (float8)(1.0f / L.c_inv_step)
-                                            : lg_gather8(angles + L.c_angles + 1, ic) - lg_gather8(angles + L.c_angles, ic);
-      const float8 wg = L.g_inv_step > 0.0f ? (float8)(1.0f / L.g_inv_step)
-                                            : lg_gather8(angles + L.g_angles + 1, ig) - lg_gather8(angles + L.g_angles, ig);
-      /* lg_far_illuminance's corrections (same operations, lane by lane); where they do not hold
-       * the bound is infinite, so that lg_direct_refine takes the texel. */
-      __global const float* t = angles + L.curv;
-      const float8 sin_raw = sqrt(lx * lx + ly * ly) * inv_r;
-      const float8 sin_g = fmax(sin_raw, 1e-6f);
-      float8 gu1, gu2, cu1, cu2, gv1, gv2, cv1, cv2, guv, cuv;
-      lg_angle_derivatives8(lx, ly, lz, inv_r, sin_g, eu, ev, &gu1, &gu2, &cu1, &cu2, &gv1, &gv2, &cv1, &cv2, &guv, &cuv);
-      const float8 Gu = gu1 * (F.du * LG_RAD_TO_DEG), Gv = gv1 * (F.dv * LG_RAD_TO_DEG);
-      const float8 Cu = cu1 * (F.du * LG_RAD_TO_DEG), Cv = cv1 * (F.dv * LG_RAD_TO_DEG);
-      const float8 aGu = fabs(Gu), aGv = fabs(Gv), aCu = fabs(Cu), aCv = fabs(Cv);
-      const float8 span_g = aGu + aGv, span_c = aCu + aCv;
-      const float8 lo = gamma - 0.5f * span_g, hi = gamma + 0.5f * span_g;
-      const float dudu = F.du * F.du, dudv = F.du * F.dv, dvdv = F.dv * F.dv;
-      const float8 eps_g = LG_RAD_TO_DEG * ((fabs(gu2) * dudu + fabs(gv2) * dvdv) * (1.0f / 12.0f) + 0.25f * fabs(guv) * dudv);
-      const float8 eps_c = LG_RAD_TO_DEG * ((fabs(cu2) * dudu + fabs(cv2) * dvdv) * (1.0f / 12.0f) + 0.25f * fabs(cuv) * dudv);
-      const float8 node0 = gamma - tg * wg, node1 = node0 + wg;
-      const float8 tie = 1e-4f * wg;
-      const int8 hi_at1 = L.jump_hi > 0.0f ? fabs(node1 - L.g_lit_hi) < tie : (int8)(0);
-      const int8 hi_at0 = L.jump_hi > 0.0f ? fabs(node0 - L.g_lit_hi) < tie : (int8)(0);
-      const int8 lo_at0 = L.jump_lo > 0.0f ? fabs(node0 - L.g_lit_lo) < tie : (int8)(0);
-      const int8 lo_at1 = L.jump_lo > 0.0f ? fabs(node1 - L.g_lit_lo) < tie : (int8)(0);
-      const int8 holds = (sin_raw > 1e-6f) & (lo > 0.0f) & (hi < 180.0f) & (0.5f * span_g + eps_g < t[LG_CURV_MIN_STEP]) &
-                         (L.n_c <= 2 ? (int8)(-1) : (0.5f * span_c + eps_c < t[LG_CURV_MIN_STEP + 1])) &
-                         (lit | ((gamma > L.g_lit_hi) & hi_at0) | ((gamma < L.g_lit_lo) & lo_at1));
-      const int8 dark = ~lit & ((hi < L.g_lit_lo) | (lo > L.g_lit_hi));
-      const float8 slope_g = (high - low) / wg;
-      const float8 slope_c = ((i10 - i00) * (1.0f - tg) + (i11 - i01) * tg) / wc;
-      const float8 twist = ((i11 - i01) - (i10 - i00)) / (wc * wg);
-      const float8 z0 = tg * wg, z1 = (1.0f - tg) * wg;
-      const float8 shift_g = (LG_RAD_TO_DEG / 24.0f) * (dudu * gu2 + dvdv * gv2);
-      const float8 shift_c = (LG_RAD_TO_DEG / 24.0f) * (dudu * cu2 + dvdv * cv2);
-      const float8 mu = -3.0f * a * F.du * inv_r * inv_r, mv = -3.0f * b * F.dv * inv_r * inv_r;
-      const float8 q = (F.du + F.dv) * inv_r;
-      const float8 half_g = 0.5f * span_g + eps_g + fabs(shift_g), half_c = 0.5f * span_c + eps_c + fabs(shift_c);
-      /* The corrections that hold everywhere: the slopes times the mean shifts, the twist times
-       * the covariance of the angles, the slopes' covariance with the geometric factor. */
-      const float8 smooth_mean = centre_i + slope_g * shift_g + slope_c * shift_c + twist * (Gu * Cu + Gv * Cv) * (1.0f / 12.0f);
-      const float8 smooth_cov = (1.0f / 12.0f) * ((slope_g * Gu + slope_c * Cu) * mu + (slope_g * Gv + slope_c * Cv) * mv);
-      const float8 smooth_left = q * q * (fabs(slope_g) * eps_g + fabs(slope_c) * eps_c);
-      /* A lane is quiet when no node of the table and no end of the measured range lies within
-       * the cell's span of angles: then every trapezoid moment below is exactly 0 (each kink is
-       * at least half the span away, lg_trap8_moments' "none"), and the terms above are the
-       * whole rule. A work item whose modelled lanes are all quiet skips the moments. */
-      const int8 quiet = lit & ~(lo_at0 | lo_at1 | hi_at0 | hi_at1) & (z0 >= half_g) & (z1 >= half_g) &
-                         (L.n_c <= 2 ? (int8)(-1) : (tc * wc >= half_c) & ((1.0f - tc) * wc >= half_c));
-      float8 mean_i = smooth_mean, cov = smooth_cov, left = smooth_left;
-      const int8 modelled = holds & ~dark & in_band & valid;
-      if (any(~quiet & modelled)) {
-        /* Each group of moments only where some modelled lane needs it: the gamma kinks, the C
-         * kinks, the step at an end of the measured range (a table without one has none). A
-         * moment left at 0 is exactly what it would be (a node at least half the span away). */
-        const bool steps = L.jump_lo > 0.0f || L.jump_hi > 0.0f;
-        const bool g_on = steps || any(modelled & ((z0 < half_g) | (z1 < half_g)));
-        const bool c_on = L.n_c > 2 && any(modelled & ((tc * wc < half_c) | ((1.0f - tc) * wc < half_c)));
-        const lg_trap8 Tg = lg_trap8_of(aGu, aGv);
-        float8 pg0 = 0.0f, pg1 = 0.0f, pc0 = 0.0f, pc1 = 0.0f, rg0 = 0.0f, rg1 = 0.0f, k_g = 0.0f;
-        float8 lit_cov = smooth_cov, kinks_g = 0.0f, kinks_c = 0.0f;
-        if (g_on) {
-          pg0 = lg_trap8_phi(Tg, z0 + shift_g), pg1 = lg_trap8_phi(Tg, z1 - shift_g);
-          rg0 = lg_trap8_ramp(Tg, z0 + shift_g), rg1 = lg_trap8_ramp(Tg, z1 - shift_g);
-          k_g = lg_regression8(mu, mv, Gu, Gv);
-          lit_cov += k_g * (kg1 * rg1 - kg0 * rg0);
-          kinks_g = select((float8)(0.0f), fabs(kg0), z0 < half_g) + select((float8)(0.0f), fabs(kg1), z1 < half_g);
-        }
-        if (c_on) {
-          const lg_trap8 Tc = lg_trap8_of(aCu, aCv);
-          pc0 = lg_trap8_phi(Tc, tc * wc + shift_c), pc1 = lg_trap8_phi(Tc, (1.0f - tc) * wc - shift_c);
-          const float8 k_c = lg_regression8(mu, mv, Cu, Cv);
-          lit_cov += k_c * (kc1 * lg_trap8_ramp(Tc, (1.0f - tc) * wc - shift_c) - kc0 * lg_trap8_ramp(Tc, tc * wc + shift_c));
-          kinks_c = select((float8)(0.0f), fabs(kc0), tc * wc < half_c) + select((float8)(0.0f), fabs(kc1), (1.0f - tc) * wc < half_c);
-        }
-        const float8 lit_mean = smooth_mean + kg0 * pg0 + kg1 * pg1 + kc0 * pc0 + kc1 * pc1;
-        float8 step_terms = 0.0f, step_left = 0.0f;
-        if (!steps) {
-          /* Without a step every modelled lane is lit. */
-          mean_i = lit_mean;
-          cov = lit_cov;
-        } else {
-          /* The step: taken away inside the range, the lit sliver alone outside it. */
-          const float8 step_in = select(select((float8)(0.0f), low, lo_at0), high, hi_at1);
-          const float8 z_in = select(select((float8)(0.0f), z0 + shift_g, lo_at0), z1 - shift_g, hi_at1);
-          const float8 step_out = select(high, low, hi_at0);
-          const float8 z_out = select(z1 - shift_g, z0 + shift_g, hi_at0);
-          const float8 step = select(step_out, step_in, lit);
-          const float8 step_z = select(z_out, z_in, lit);
-          const int8 hi_step = select(hi_at0, hi_at1, lit);
-          const int planar_hi = fabs(L.g_lit_hi - 90.0f) < 1e-4f, planar_lo = fabs(L.g_lit_lo - 90.0f) < 1e-4f;
-          const int8 planar = select((int8)(planar_lo ? -1 : 0), (int8)(planar_hi ? -1 : 0), hi_step);
-          const float8 az = fabs(eu.z) * F.du, bz = fabs(ev.z) * F.dv;
-          const lg_trap8 Tp = lg_trap8_of(az, bz);
-          const float8 beyond_plane = lg_trap8_survival(Tp, select(lz, -lz, hi_step));
-          const float8 surv = select(lg_trap8_survival(Tg, step_z), select(1.0f - beyond_plane, beyond_plane, lit), planar);
-          mean_i = select(step_out * surv + select(kg1 * pg1, kg0 * pg0, hi_at0), lit_mean - step_in * surv, lit);
-          const float8 k_p = lg_regression8(mu, mv, (float8)(eu.z * F.du), (float8)(ev.z * F.dv));
-          const float8 beyond_m = select(-k_p, k_p, hi_step) * lg_trap8_step(Tp, select(lz, -lz, hi_step));
-          const float8 side =
-              select(select((float8)(1.0f), (float8)(-1.0f), hi_at0), select((float8)(-1.0f), (float8)(1.0f), hi_at1), lit);
-          const float8 region = select(side * k_g * lg_trap8_step(Tg, step_z), select(-beyond_m, beyond_m, lit), planar);
-          cov = select(select(k_g * kg1 * rg1, -k_g * kg0 * rg0, hi_at0), lit_cov, lit) + select(step, -step, lit) * region;
-          const float8 hi_g = fmax(aGu, aGv);
-          step_left = select((float8)(0.0f), fabs(step) * select((float8)(1.0f), fmin(eps_g / hi_g, 1.0f), hi_g > 0.0f),
-                             (fabs(step_z) < half_g) & ~planar);
-          step_terms = fabs(step) * surv;
-        }
-        const float8 curv_g = LG_RAD_TO_DEG * (fabs(gu2) * dudu + fabs(gv2) * dvdv + fabs(guv) * dudv);
-        const float8 curv_c = LG_RAD_TO_DEG * (fabs(cu2) * dudu + fabs(cv2) * dvdv + fabs(cuv) * dudv);
-        left = 0.02f * (kinks_g * curv_g + kinks_c * curv_c) + step_left +
-               0.25f * q * (fabs(kg0) * pg0 + fabs(kg1) * pg1 + fabs(kc0) * pc0 + fabs(kc1) * pc1 + step_terms) + smooth_left;
-      }
-      float8 value = select(select(centre_i * geometric * mean, geometric * (mean * mean_i + cov), holds), (float8)(0.0f), dark);
-      float8 bound = select(select((float8)(INFINITY), fabs(geometric * mean) * left, holds), (float8)(0.0f), dark);
-      if (lum->share != LG_SHARE_ALL) {
-        float k[8], px[8], py[8], pz[8];
-        vstore8(cx, 0, px);
-        vstore8(cy, 0, py);
-        vstore8(cz, 0, pz);
-        for (int j = 0; j < 8; ++j) k[j] = lg_cell_share(lum, (float3)(px[j], py[j], pz[j]), F.u_axis.xyz, F.v_axis.xyz, F.du, F.dv);
-        const float8 share = vload8(0, k);
-        value *= share;
-        bound = select(bound * share, (float8)(0.0f), share <= 0.0f);
-      }
       const int8 skip = lg_skipped8(lum, in_band, dx, dy, dz, reach);
 #ifdef LG_OCCLUSION
       e_all += select(select(lum->position.w * value, (float8)(0.0f), r2 <= near_r2), (float8)(0.0f), skip);

@@ -234,10 +234,13 @@ void DirectEngine::setup(const std::vector<const Photometry*>& distributions, co
                          std::to_string(constant_bytes) + " bytes)");
     }
     luminaires_constant_ = tables + luminaire_capacity_ * sizeof(lg_luminaire) + 1024 <= constant_bytes;
-    program_ = runtime.build_program(direct_program_files(),
-                                     direct_program_options(luminaires_constant_, lid_image_) + (occluded_ ? " -DLG_OCCLUSION" : ""),
-                                     &build_report_);
+    // The vector kernels (CPU devices): the far pass eight texels per work item, and the refine
+    // pass the children of a halved part in one float8 call (LG_VECTOR_PARTS).
     vector_kernel_ = path.vector_kernel.value_or(prefers_explicit_vectors(runtime.info()));
+    program_ = runtime.build_program(direct_program_files(),
+                                     direct_program_options(luminaires_constant_, lid_image_) + (occluded_ ? " -DLG_OCCLUSION" : "") +
+                                         (vector_kernel_ ? " -DLG_VECTOR_PARTS" : ""),
+                                     &build_report_);
     far_kernel_ = cl::Kernel(program_, vector_kernel_ ? "lg_direct_far8" : "lg_direct_far");
     face_max_kernel_ = cl::Kernel(program_, "lg_face_max");
     select_kernel_ = cl::Kernel(program_, "lg_refine_select");
