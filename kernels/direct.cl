@@ -575,7 +575,7 @@ LG_INLINE void lg_angle_derivatives8(float8 lx, float8 ly, float8 lz, float8 inv
 
 /* The far rule (lg_far_table_illuminance times lg_cell_share) for eight cells at once, lane by
  * lane: centres (cx, cy, cz) on a face with axes U, V and normal N, sides du, dv. Returns the
- * values; *bound_out gets their bounds, *holds_out where the rule holds (or the cell is dark).
+ * values; *bound_out gets their bounds.
  * Where it does not hold the bound is infinite, or, when `split` is given (four float8: kink_u,
  * kink_v, step_u, step_v of lg_curvature_bound), the worst-case bound, as the scalar rule gives.
  * The split is computed only in lanes where it may be used: where the rule does not hold, the
@@ -584,8 +584,7 @@ LG_INLINE void lg_angle_derivatives8(float8 lx, float8 ly, float8 lz, float8 inv
  * for every texel, lg_adaptive_part for the children of a halved part. */
 LG_INLINE float8 lg_far_rule8(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, LG_LID_TABLE_PARAM, __global const float* angles,
                               __global const int* luts, float3 U, float3 V, float3 N, float du, float dv, float8 cx, float8 cy,
-                              float8 cz, int8 active, float8* split, float split_above, float near_r2, float8* bound_out,
-                              int8* holds_out) {
+                              float8 cz, int8 active, float8* split, float split_above, float near_r2, float8* bound_out) {
   const float8 dx = cx - lum->position.x, dy = cy - lum->position.y, dz = cz - lum->position.z;
   const float8 h = fmax(-(dx * N.x + dy * N.y + dz * N.z), 0.0f);
   const float8 r2 = dx * dx + dy * dy + dz * dz;
@@ -741,8 +740,7 @@ LG_INLINE float8 lg_far_rule8(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, LG
     vstore8(fabs(geometric * mean), 0, gmv);
     vstore8(lx * inv_r, 0, wx), vstore8(ly * inv_r, 0, wy), vstore8(lz * inv_r, 0, wz), vstore8(inv_r, 0, qv8);
     vstore8(c, 0, cv8), vstore8(gamma, 0, gv8), vstore8(tc, 0, tcv), vstore8(wc, 0, wcv), vstore8(tg, 0, tgv), vstore8(wg, 0, wgv);
-    const float8 r2c = dx * dx + dy * dy + dz * dz;
-    const int8 wanted = ~holds | (bound > split_above) | (r2c <= near_r2);
+    const int8 wanted = ~holds | (bound > split_above) | (r2 <= near_r2);
     vstore8(ic, 0, icv), vstore8(ig, 0, igv), vstore8(active & ~dark & wanted, 0, on), vstore8(holds, 0, hv), vstore8(bound, 0, bv);
     for (int j = 0; j < 8; ++j) {
       float4 sp = (float4)(0.0f);
@@ -770,7 +768,6 @@ LG_INLINE float8 lg_far_rule8(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, LG
       for (int k = 0; k < 4; ++k) split[k] = select(split[k] * share, (float8)(0.0f), share <= 0.0f);
   }
   *bound_out = bound;
-  *holds_out = holds | dark;
   return value;
 }
 
@@ -781,7 +778,6 @@ typedef struct {
   float4 split;
   float value, screen, allow;
   int level, budget;
-  bool modelled;
 } lg_part;
 
 LG_INLINE lg_part lg_part_of(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, LG_LID_TABLE_PARAM, __global const float* angles,
@@ -793,8 +789,9 @@ LG_INLINE lg_part lg_part_of(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, LG_
   P.budget = budget;
   P.allow = 0.0f;
   const float3 centre = corner + (rect.x + 0.5f * rect.z) * u + (rect.y + 0.5f * rect.w) * v;
+  bool modelled;
   P.value = lg_far_illuminance(lum, L, LG_LID_TABLE_ARGS, angles, luts, centre, u, v, n, rect.z, rect.w, true, &P.screen,
-                               &P.split, &P.modelled);
+                               &P.split, &modelled);
   return P;
 }
 
@@ -821,15 +818,13 @@ LG_INLINE int lg_part_children(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, L
     px[k] = c.x, py[k] = c.y, pz[k] = c.z;
   }
   float8 split[4], bound;
-  int8 holds;
   /* A child within an equal share of P's allowance stops without its split (unless near). */
   const float s_child = fmax(w, h);
   const float8 value = lg_far_rule8(lum, L, LG_LID_TABLE_ARGS, angles, luts, u, v, n, w, h, vload8(0, px), vload8(0, py),
                                     vload8(0, pz), (int8)(0, 1, 2, 3, 4, 5, 6, 7) < (int8)(m), split, P->allow / ((float)m * w * h),
-                                    s_child * s_child / (LG_NEAR_FIELD_RATIO * LG_NEAR_FIELD_RATIO), &bound, &holds);
+                                    s_child * s_child / (LG_NEAR_FIELD_RATIO * LG_NEAR_FIELD_RATIO), &bound);
   float vv[8], bv[8], s0[8], s1[8], s2[8], s3[8];
-  int hv[8];
-  vstore8(value, 0, vv), vstore8(bound, 0, bv), vstore8(holds, 0, hv);
+  vstore8(value, 0, vv), vstore8(bound, 0, bv);
   vstore8(split[0], 0, s0), vstore8(split[1], 0, s1), vstore8(split[2], 0, s2), vstore8(split[3], 0, s3);
   for (int k = 0; k < m; ++k) {
     lg_part C;
@@ -837,7 +832,6 @@ LG_INLINE int lg_part_children(LG_LUM_SPACE const lg_luminaire* lum, lg_lid L, L
     C.split = (float4)(s0[k], s1[k], s2[k], s3[k]);
     C.value = vv[k], C.screen = bv[k], C.allow = 0.0f;
     C.level = P->level + 1, C.budget = parts / m;
-    C.modelled = hv[k] != 0;
     child[k] = C;
   }
 #else
@@ -1470,9 +1464,8 @@ __kernel void lg_direct_far8(LG_FACE_SPACE const lg_face* faces, LG_LUM_SPACE co
         if (!any((ahead >= -reach) & in_band & valid)) continue;
       }
       float8 bound;
-      int8 rule_holds;
       float8 value = lg_far_rule8(lum, L, LG_LID_TABLE_ARGS, angles, luts, F.u_axis.xyz, F.v_axis.xyz, F.normal.xyz, F.du, F.dv, cx,
-                                  cy, cz, in_band & valid, 0, 0.0f, 0.0f, &bound, &rule_holds);
+                                  cy, cz, in_band & valid, 0, 0.0f, 0.0f, &bound);
       const float8 r2 = dx * dx + dy * dy + dz * dz;
       const int8 skip = lg_skipped8(lum, in_band, dx, dy, dz, reach);
 #ifdef LG_OCCLUSION
