@@ -176,6 +176,11 @@ TEST_F(ProgramBuild, EmbeddedEngineSourcesBuildWithEveryOptionSet) {
                                               detail::direct_program_options(constant, image), &report))
           << detail::direct_program_options(constant, image);
     }
+  // A GPU builds the occlusion variant without the vector refine (LG_VECTOR_PARTS goes with the
+  // vector kernels of CPU devices), which no other test on a CPU device builds.
+  detail::BuildReport report;
+  const std::string options = detail::direct_program_options(false, false) + " -DLG_OCCLUSION";
+  EXPECT_NO_THROW(runtime().build_program(detail::direct_program_files(), options, &report)) << options;
 }
 
 }  // namespace
